@@ -1,0 +1,33 @@
+# Standalone build and test of the C core (no Python involved).
+#   make -C csrc check     builds and runs the C validation programs
+CC ?= cc
+CFLAGS ?= -std=c99 -O2 -Wall -Wextra -pedantic -fno-fast-math
+LDLIBS = -lm
+CORE = ws_geometry.c ws_field.c ws_orbit.c ws_roots.c ws_ode.c ws_traj.c
+BUILD ?= build
+
+all: $(BUILD)/t_wheelset $(BUILD)/t_ode
+
+$(BUILD):
+	mkdir -p $(BUILD)
+
+$(BUILD)/t_wheelset: t_wheelset.c $(CORE) $(wildcard *.h) | $(BUILD)
+	$(CC) $(CFLAGS) -o $@ t_wheelset.c $(CORE) $(LDLIBS)
+
+$(BUILD)/t_ode: t_ode.c ws_ode.c ws_roots.c ws_ode.h | $(BUILD)
+	$(CC) $(CFLAGS) -o $@ t_ode.c ws_ode.c ws_roots.c $(LDLIBS)
+
+$(BUILD)/bench_wheelset: bench_wheelset.c $(CORE) $(wildcard *.h) | $(BUILD)
+	$(CC) $(CFLAGS) -o $@ bench_wheelset.c $(CORE) $(LDLIBS)
+
+check: all
+	./$(BUILD)/t_ode
+	./$(BUILD)/t_wheelset
+
+bench: $(BUILD)/bench_wheelset
+	./$(BUILD)/bench_wheelset
+
+clean:
+	rm -rf $(BUILD)
+
+.PHONY: all check bench clean

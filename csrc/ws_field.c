@@ -1,0 +1,243 @@
+/*
+ * ws_field.c - the no-slip vector field, its linearisation at steady
+ * rolling, the fixed points and the first integral.
+ *
+ * Rates in physical time are B(psi, theta) times the pseudo-time field:
+ *   psi'   = -sin theta                                            (50)
+ *   theta' = h^2 sin psi (k - C) / (cos^2 psi - h^2 sin^2 psi)     (51) corrected
+ *   phi'   = C,  C = (cos theta cos psi - l) / cos^2 psi           (46)
+ * The paper prints (51) (and with it (45) and (52)) with the denominator
+ * 1 - h^2 tan^2 psi, a factor cos^2 psi too large; the finite-difference
+ * no-slip test in tests/ finds that error.
+ */
+#include <math.h>
+#include "wheelset.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* Shared trigonometry of one (psi, theta), with the domain checks that every
+   field function needs. */
+typedef struct {
+    double cp, sp, ct, st, q, s2, C;
+} ws_trig;
+
+static int trig(const ws_geometry *g, double psi, double theta, ws_trig *w)
+{
+    double ht;
+    if (!isfinite(psi) || !isfinite(theta)) return WS_ENONFINITE;
+    if (!(fabs(psi) < 0.5 * M_PI)) return WS_EDOMAIN;
+    w->cp = cos(psi); w->sp = sin(psi); w->ct = cos(theta); w->st = sin(theta);
+    if (!(w->cp > 0.0)) return WS_EDOMAIN;
+    ht = g->h * w->sp / w->cp;
+    if (!(fabs(ht) < 1.0)) return WS_EDOMAIN;
+    w->q = sqrt((1.0 - ht) * (1.0 + ht));
+    /* cos^2 psi (1 - h^2 tan^2 psi), written so it keeps its digits near 0 */
+    w->s2 = (w->cp - g->h * w->sp) * (w->cp + g->h * w->sp);
+    w->C = (w->ct * w->cp - g->l) / (w->cp * w->cp);
+    return WS_OK;
+}
+
+/* B without the factor v: B(psi, theta) / v of (43), with the erratum's
+   factor sqrt(1 - h^2 tan^2 psi) / cos psi.  [1/m] */
+static int b_unit(const ws_geometry *g, const ws_trig *w, double *b)
+{
+    double h2 = g->h * g->h;
+    double den = w->C * (g->k - w->C) * h2 + w->st * w->st * w->q * w->q;
+    /* Beyond den = 0 the contact conditions have no solution with rolling
+       (B changes sign through infinity): the model ends there. */
+    if (!(den > 0.0)) return WS_ESINGULAR;
+    *b = g->h / g->d * (w->q / w->cp) / den;
+    if (!isfinite(*b)) return WS_ESINGULAR;
+    return WS_OK;
+}
+
+static double theta_pseudo(const ws_geometry *g, const ws_trig *w)
+{
+    return g->h * g->h * w->sp * (g->k - w->C) / w->s2;
+}
+
+/*
+ * ws_B - the time scale B(psi, theta) of (43) with the erratum; dtau/dt = B (48).
+ * Given:   g, psi, theta [rad], v forward speed [m/s]
+ * Returned: B [1/s]
+ * Status:  WS_OK, WS_EDOMAIN, WS_ESINGULAR, WS_ENONFINITE.
+ */
+int ws_B(const ws_geometry *g, double psi, double theta, double v, double *B)
+{
+    ws_trig w;
+    double b;
+    int st = trig(g, psi, theta, &w);
+    if (st) return st;
+    if (!isfinite(v)) return WS_ENONFINITE;
+    if ((st = b_unit(g, &w, &b))) return st;
+    *B = v * b;
+    return WS_OK;
+}
+
+/*
+ * ws_rates - (dpsi/dt, dtheta/dt, dphi/dt) of rolling without slip at speed v,
+ * eqs. (44), (45) corrected, (46).  dx/dt = v (47).
+ * Status:  WS_OK, WS_EDOMAIN, WS_ESINGULAR, WS_ENONFINITE.
+ */
+int ws_rates(const ws_geometry *g, double psi, double theta, double v, double rates[3])
+{
+    ws_trig w;
+    double b;
+    int st = trig(g, psi, theta, &w);
+    if (st) return st;
+    if (!isfinite(v)) return WS_ENONFINITE;
+    if ((st = b_unit(g, &w, &b))) return st;
+    b *= v;
+    rates[0] = -w.st * b;
+    rates[1] = theta_pseudo(g, &w) * b;
+    rates[2] = w.C * b;
+    return WS_OK;
+}
+
+/* ws_field_pseudo - (psi', theta') in the pseudo-time tau of (48): (50), (51) corrected. */
+int ws_field_pseudo(const ws_geometry *g, double psi, double theta, double f[2])
+{
+    ws_trig w;
+    int st = trig(g, psi, theta, &w);
+    if (st) return st;
+    f[0] = -w.st;
+    f[1] = theta_pseudo(g, &w);
+    return WS_OK;
+}
+
+/*
+ * ws_jacobian_pseudo - Jacobian of the pseudo-time field, row-major
+ * J = [d psi'/d psi, d psi'/d theta, d theta'/d psi, d theta'/d theta].
+ */
+int ws_jacobian_pseudo(const ws_geometry *g, double psi, double theta, double J[4])
+{
+    ws_trig w;
+    double h2 = g->h * g->h, kC, dC, ds2;
+    int st = trig(g, psi, theta, &w);
+    if (st) return st;
+    kC = g->k - w.C;
+    dC = w.ct * w.sp / (w.cp * w.cp) - 2.0 * g->l * w.sp / (w.cp * w.cp * w.cp);
+    ds2 = -2.0 * w.sp * w.cp * (1.0 + h2);
+    J[0] = 0.0;
+    J[1] = -w.ct;
+    J[2] = h2 * ((w.cp * kC - w.sp * dC) / w.s2 - w.sp * kC * ds2 / (w.s2 * w.s2));
+    J[3] = h2 * w.sp * (w.st / w.cp) / w.s2;
+    return WS_OK;
+}
+
+/*
+ * ws_position_rate - (dy/dt, dz/dt) of the centre along the motion at speed v:
+ * the chain rule on (34) and (35) corrected with the rates of ws_rates.
+ */
+int ws_position_rate(const ws_geometry *g, double psi, double theta, double v,
+                     double *ydot, double *zdot)
+{
+    ws_trig w;
+    double r[3], h = g->h, H2 = 1.0 + h * h, W, Wp, Wt, qp, yp, yt, zp, zt;
+    int st = ws_rates(g, psi, theta, v, r);
+    if (st) return st;
+    trig(g, psi, theta, &w);
+    W = (w.ct * w.cp - g->l) * H2 - g->k * h * h;
+    Wp = -w.ct * w.sp * H2;
+    Wt = -w.st * w.cp * H2;
+    qp = -h * h * (w.sp / w.cp) / (w.cp * w.cp * w.q);
+    yt = g->d / (h * w.q) * (w.ct * W + w.st * Wt);
+    yp = g->d * w.st / h * (Wp / w.q - W * qp / (w.q * w.q));
+    zt = g->d / h * (w.st * W / w.q - w.ct * Wt / w.q);
+    zp = g->d / h * (-w.sp * w.q + w.cp * qp - w.ct * (Wp / w.q - W * qp / (w.q * w.q)));
+    *ydot = yp * r[0] + yt * r[1];
+    *zdot = zp * r[0] + zt * r[1];
+    return WS_OK;
+}
+
+/*
+ * ws_linearise - coefficients of (54), (55), (56), (58) and (60) at speed v.
+ * Notes:   the cubic coefficients are the Taylor coefficients of the
+ *          corrected field (series worked out by computer algebra, proved
+ *          against finite differences in tests/).  psi-dot is odd in theta and
+ *          theta-dot odd in psi (the reversibility (61)-(62)), so every term
+ *          that enters (60) vanishes and the Poincare-Lyapunov constant is 0.
+ *          (55): a01 = -v d/(R0 d0), b10 = h v / d0.
+ */
+int ws_linearise(const ws_geometry *g, double v, ws_linear *lin)
+{
+    double h = g->h, k = g->k, l = g->l, h2 = h * h;
+    double V = v / g->d, m = 1.0 - l, n = k - 1.0 + l;
+    if (!isfinite(v)) return WS_ENONFINITE;
+    lin->a01 = -V / (h * m * n);
+    lin->b10 = V * h / m;
+    lin->omega = fabs(V) / (m * sqrt(n));
+    lin->a03 = -V * (h2 * k * l + 2.0 * h2 * k + h2 * l * l + 4.0 * h2 * l - 5.0 * h2 - 6.0)
+               / (6.0 * h2 * h * m * m * n * n);
+    lin->a21 = -V * (h2 * k * l - h2 * k + h2 * l * l - 2.0 * h2 * l + h2 + k * l + 3.0 * l * l
+                     - 4.0 * l + 1.0) / (2.0 * h * m * m * n * n);
+    lin->b30 = -V * h * (3.0 * h2 * l - 3.0 * h2 + 2.0 * l - 5.0) / (6.0 * m * m);
+    lin->b12 = V * (h2 * k + h2 * l - h2 - 2.0) / (2.0 * h * m * m * n);
+    lin->lyapunov = 0.0;
+    lin->spin_rate = v / g->R0;
+    return WS_OK;
+}
+
+/*
+ * ws_fixed_points_eval - the origin, the saddles on the psi axis and the
+ * singular lines of the pseudo-time field.
+ * Notes:   on theta = 0, theta' = 0 where k cos^2 psi - cos psi + l = 0; the
+ *          saddle is the root with the larger cos psi, if it is real, below
+ *          1 and inside the singular lines.  For most railway geometries
+ *          4 k l > 1 and there are none.
+ */
+int ws_fixed_points_eval(const ws_geometry *g, ws_fixed_points *fp)
+{
+    double disc = 1.0 - 4.0 * g->k * g->l, J[4];
+    fp->psi_singular = atan(1.0 / g->h);
+    fp->eig_origin = g->h * sqrt(g->k - 1.0 + g->l);
+    fp->nsaddle = 0;
+    fp->psi_saddle = NAN;
+    fp->eig_saddle = NAN;
+    if (disc >= 0.0) {
+        double u = (1.0 + sqrt(disc)) / (2.0 * g->k);
+        if (u < 1.0 && u > cos(fp->psi_singular)) {
+            fp->nsaddle = 2;
+            fp->psi_saddle = acos(u);
+            ws_jacobian_pseudo(g, fp->psi_saddle, 0.0, J);
+            /* J = [[0, -1], [J2, 0]]: eigenvalues +-sqrt(-J2), real at a saddle */
+            fp->eig_saddle = sqrt(-J[2]);
+        }
+    }
+    return WS_OK;
+}
+
+/*
+ * ws_first_integral - Phi(psi, theta), constant along every motion.
+ * Returned: E = Phi >= 0 near the origin, 0 in steady rolling           [1]
+ * Notes:   along an orbit c = cos theta obeys the linear equation
+ *          dc/dpsi = theta'/psi' * (-sin theta) = h^2 sin psi (k cos^2 psi + l
+ *          - c cos psi) / (cos^2 psi s^2), s = cos psi q.  The integrating factor
+ *          1/q gives  cos theta / q - A / s - (l/h) atan(s/h) = const, with
+ *          A = h^2 k/(1+h^2) + l.  Phi is that constant at the origin minus
+ *          its value here, each difference written without cancellation
+ *          so small amplitudes keep full relative precision.
+ */
+int ws_first_integral(const ws_geometry *g, double psi, double theta, double *E)
+{
+    ws_trig w;
+    double h = g->h, h2 = h * h, H2 = 1.0 + h2, A, s, ht2, term1, term2, term3;
+    int st = trig(g, psi, theta, &w);
+    if (st) return st;
+    A = h2 * g->k / H2 + g->l;
+    s = w.cp * w.q;
+    ht2 = h2 * (w.sp / w.cp) * (w.sp / w.cp);
+    /* 1 - cos theta / q = (sin^2 theta - h^2 tan^2 psi) / (q (q + cos theta)) */
+    if (w.ct > 0.0)
+        term1 = (w.st * w.st - ht2) / (w.q * (w.q + w.ct));
+    else
+        term1 = 1.0 - w.ct / w.q;
+    /* A (1/s - 1), with 1 - s^2 = (1+h^2) sin^2 psi */
+    term2 = A * H2 * w.sp * w.sp / (s * (1.0 + s));
+    /* (l/h) (atan(1/h) - atan(s/h)) */
+    term3 = g->l / h * atan(h * H2 * w.sp * w.sp / ((1.0 + s) * (h2 + s)));
+    *E = term1 + term2 - term3;
+    return WS_OK;
+}

@@ -1,0 +1,124 @@
+/*
+ * ws_traj.c - right-hand sides and events of the wheelset trajectory.
+ *
+ * Only (psi, theta, phi) are integrated: x = x0 + v t (47) is exact, and
+ * y, z and the contact follow from the pose (ws_contact_eval), so they are
+ * computed afterwards from the samples instead of being integrated with
+ * their own truncation error.
+ */
+#include <math.h>
+#include "ws_traj.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static int rhs_physical(double t, const double *y, double *f, void *ctx)
+{
+    const ws_traj *tr = (const ws_traj *)ctx;
+    (void)t;
+    return ws_rates(&tr->g, y[0], y[1], tr->v, f);
+}
+
+static int rhs_pseudo(double tau, const double *y, double *f, void *ctx)
+{
+    const ws_traj *tr = (const ws_traj *)ctx;
+    double B, r[3];
+    int st;
+    (void)tau;
+    if ((st = ws_B(&tr->g, y[0], y[1], tr->v, &B))) return st;
+    if ((st = ws_rates(&tr->g, y[0], y[1], tr->v, r))) return st;
+    f[0] = r[0] / B; f[1] = r[1] / B; f[2] = r[2] / B;
+    f[3] = 1.0 / B;                       /* dt/dtau, (48) */
+    return WS_OK;
+}
+
+/* Distance measures to the end of the model, both 1 at the origin scale:
+   q^2 = 1 - h^2 tan^2 psi and the denominator of (43) over its value at rest. */
+static void domain_measures(const ws_geometry *g, double psi, double theta, double *q2, double *bden)
+{
+    double cp = cos(psi), ht = g->h * tan(psi), C, den0;
+    *q2 = (1.0 - ht) * (1.0 + ht);
+    C = (cos(theta) * cp - g->l) / (cp * cp);
+    den0 = (1.0 - g->l) * (g->k - 1.0 + g->l) * g->h * g->h;
+    *bden = (C * (g->k - C) * g->h * g->h + sin(theta) * sin(theta) * *q2) / den0;
+}
+
+static int events(double t, const double *y, double *gv, void *ctx)
+{
+    const ws_traj *tr = (const ws_traj *)ctx;
+    double psi = y[0], theta = y[1], time = tr->pseudo ? y[3] : t, q2, bden, yy, zz, f[2];
+    int i, st;
+    domain_measures(&tr->g, psi, theta, &q2, &bden);
+    gv[WS_TRAJ_EV_SINGULAR(tr)] = q2 - tr->margin;
+    gv[WS_TRAJ_EV_BSING(tr)] = bden - tr->margin;
+    for (i = 0; i < tr->nuser; i++) {
+        const ws_event_spec *e = &tr->ev[i];
+        switch (e->kind) {
+        case WS_EV_PSI: gv[i] = psi - e->value; break;
+        case WS_EV_THETA: gv[i] = theta - e->value; break;
+        case WS_EV_Y:
+            if ((st = ws_position(&tr->g, psi, theta, &yy, &zz))) return st;
+            gv[i] = yy - e->value;
+            break;
+        case WS_EV_YAW_EXT: gv[i] = sin(theta); break;
+        case WS_EV_Y_EXT:
+            /* the sign of dy/dt must not depend on the sign of v */
+            if ((st = ws_position_rate(&tr->g, psi, theta, tr->v > 0 ? 1.0 : -1.0, &yy, &zz)))
+                return st;
+            gv[i] = yy;
+            break;
+        case WS_EV_PITCH_EXT:
+            if ((st = ws_field_pseudo(&tr->g, psi, theta, f))) return st;
+            gv[i] = f[1];
+            break;
+        case WS_EV_X: gv[i] = tr->x0 + tr->v * time - e->value; break;
+        default: return WS_EPARAM;
+        }
+    }
+    return WS_OK;
+}
+
+/*
+ * ws_traj_problem - fill an ODE problem for the trajectory described by tr.
+ * Given:   tr (geometry, v != 0, x0, pseudo, margin in (0, 1), user events);
+ *          rtol > 0, atol >= 0 (the same for every component), max_step > 0,
+ *          max_steps > 0
+ * Returned: p
+ * Status:  WS_OK or WS_EPARAM.
+ * Notes:   two terminal events are always appended: the approach to the
+ *          singular lines and to a singular B; the trajectory ends there
+ *          with the samples before intact.
+ */
+int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, double rtol, double atol,
+                    double max_step, long max_steps)
+{
+    int i, n;
+    if (!(isfinite(tr->v) && tr->v != 0.0) || !isfinite(tr->x0)) return WS_EPARAM;
+    if (!(tr->margin > 0.0 && tr->margin < 1.0)) return WS_EPARAM;
+    if (tr->nuser < 0 || tr->nuser > WS_TRAJ_NUSER) return WS_EPARAM;
+    for (i = 0; i < tr->nuser; i++) {
+        if (tr->ev[i].kind < WS_EV_PSI || tr->ev[i].kind > WS_EV_X) return WS_EPARAM;
+        if (!isfinite(tr->ev[i].value)) return WS_EPARAM;
+    }
+    n = tr->pseudo ? 4 : 3;
+    p->n = n;
+    p->rhs = tr->pseudo ? rhs_pseudo : rhs_physical;
+    p->ctx = tr;
+    for (i = 0; i < n; i++) { p->rtol[i] = rtol; p->atol[i] = atol; }
+    p->max_step = max_step;
+    p->first_step = 0.0;
+    p->fixed_step = 0.0;
+    p->max_steps = max_steps;
+    p->nevents = tr->nuser + 2;
+    p->events = events;
+    for (i = 0; i < tr->nuser; i++) {
+        p->direction[i] = tr->ev[i].direction;
+        p->terminal[i] = tr->ev[i].terminal;
+    }
+    p->direction[WS_TRAJ_EV_SINGULAR(tr)] = -1;
+    p->terminal[WS_TRAJ_EV_SINGULAR(tr)] = 1;
+    p->direction[WS_TRAJ_EV_BSING(tr)] = -1;
+    p->terminal[WS_TRAJ_EV_BSING(tr)] = 1;
+    return ws_ode_check(p);
+}

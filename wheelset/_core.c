@@ -1,0 +1,254 @@
+/*
+ * _core.c - the only file that knows Python: NumPy ufuncs over the C core.
+ *
+ * Every pointwise function of the core becomes a NumPy ufunc whose first four
+ * inputs are the geometry (alpha, d0, R0, r), so broadcasting, dtype casting,
+ * out= and non-contiguous arrays behave as users of NumPy expect, and NumPy
+ * releases the GIL around the loops (no object dtypes).  The last output of
+ * each ufunc is the core's status code per element; the Python layer turns it
+ * into exceptions.  Failed elements get NaN, so nothing is silently valid.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#define NPY_NO_DEPRECATED_API NPY_1_25_API_VERSION
+#include <numpy/arrayobject.h>
+#include <numpy/ufuncobject.h>
+#include <math.h>
+#include <string.h>
+
+#include "wheelset.h"
+#include "ws_orbit.h"
+
+/* ---------------------------------------------------------------- kernels */
+
+typedef int (*kernel_fn)(const ws_geometry *g, const double *in, double *out);
+
+typedef struct {
+    kernel_fn f;
+    int nin;       /* inputs after the four geometry parameters */
+    int nout;      /* double outputs (the status output is extra) */
+    int core;      /* > 0: one output of this fixed core length instead of nout scalars */
+} kdesc;
+
+static int k_geometry(const ws_geometry *g, const double *in, double *o)
+{
+    (void)in;
+    o[0] = g->h; o[1] = g->d; o[2] = g->R; o[3] = g->z0; o[4] = g->k; o[5] = g->l;
+    return WS_OK;
+}
+static int k_position(const ws_geometry *g, const double *in, double *o)
+{ return ws_position(g, in[0], in[1], &o[0], &o[1]); }
+static int k_B(const ws_geometry *g, const double *in, double *o)
+{ return ws_B(g, in[0], in[1], in[2], &o[0]); }
+static int k_rates(const ws_geometry *g, const double *in, double *o)
+{ return ws_rates(g, in[0], in[1], in[2], o); }
+static int k_field_pseudo(const ws_geometry *g, const double *in, double *o)
+{ return ws_field_pseudo(g, in[0], in[1], o); }
+static int k_jacobian_pseudo(const ws_geometry *g, const double *in, double *o)
+{ return ws_jacobian_pseudo(g, in[0], in[1], o); }
+static int k_first_integral(const ws_geometry *g, const double *in, double *o)
+{ return ws_first_integral(g, in[0], in[1], &o[0]); }
+static int k_frequencies(const ws_geometry *g, const double *in, double *o)
+{
+    int st = ws_omega(g, in[0], &o[0]);
+    if (!st) st = ws_omega_klingel(g, in[0], &o[1]);
+    return st;
+}
+static int k_equivalent_conicity(const ws_geometry *g, const double *in, double *o)
+{ return ws_equivalent_conicity(g, in[0], in[1], &o[0]); }
+static int k_joly(const ws_geometry *g, const double *in, double *o)
+{ return ws_joly_conicity(g, in[0], &o[0]); }
+static int k_linearise(const ws_geometry *g, const double *in, double *o)
+{
+    ws_linear L;
+    int st = ws_linearise(g, in[0], &L);
+    o[0] = L.a01; o[1] = L.b10; o[2] = L.omega; o[3] = L.a03; o[4] = L.a21;
+    o[5] = L.b30; o[6] = L.b12; o[7] = L.lyapunov; o[8] = L.spin_rate;
+    return st;
+}
+static int k_fixed_points(const ws_geometry *g, const double *in, double *o)
+{
+    ws_fixed_points fp;
+    int st = ws_fixed_points_eval(g, &fp);
+    (void)in;
+    o[0] = fp.nsaddle; o[1] = fp.psi_saddle; o[2] = fp.eig_saddle;
+    o[3] = fp.eig_origin; o[4] = fp.psi_singular;
+    return st;
+}
+#define CONTACT_LEN 26
+static int k_contact(const ws_geometry *g, const double *in, double *o)
+{
+    ws_contact c;
+    int i, j, st = ws_contact_eval(g, in[0], in[1], in[2], in[3], &c);
+    if (st < 0) return st;
+    o[0] = c.y; o[1] = c.z;
+    for (i = 0; i < 2; i++) {
+        o[2 + i] = c.chi[i]; o[4 + i] = c.delta[i]; o[6 + i] = c.xi[i];
+        o[8 + i] = c.gamma[i]; o[10 + i] = c.rolling_radius[i];
+        o[12 + i] = c.contact_angle[i];
+        for (j = 0; j < 3; j++) {
+            o[14 + 3 * i + j] = c.p[i][j];
+            o[20 + 3 * i + j] = c.normal[i][j];
+        }
+    }
+    return st;
+}
+static int k_orbit(const ws_geometry *g, const double *in, double *o)
+{
+    ws_orbit_info info;
+    int st = ws_orbit_solve(g, (int)in[0], in[1], &info);
+    if (st < 0) return st;
+    o[0] = info.psi_max; o[1] = info.theta_max; o[2] = info.y_max; o[3] = info.level;
+    o[4] = info.tau_period; o[5] = info.wavelength;
+    return st;
+}
+static int k_orbit_point(const ws_geometry *g, const double *in, double *o)
+{ return ws_orbit_point(g, in[0], in[1], &o[0], &o[1]); }
+static int k_orbit_limits(const ws_geometry *g, const double *in, double *o)
+{ (void)in; return ws_orbit_limits(g, &o[0], &o[1]); }
+
+/* --------------------------------------------------------- generic loop */
+
+static double rd(const char *p) { return *(const double *)p; }
+
+static void generic_loop(char **args, npy_intp const *dims, npy_intp const *steps, void *data)
+{
+    const kdesc *kd = (const kdesc *)data;
+    npy_intp n = dims[0], i;
+    int j, nout_d = kd->core > 0 ? kd->core : kd->nout;
+    int narg = 4 + kd->nin + (kd->core > 0 ? 1 : kd->nout) + 1;
+    npy_intp core_step = kd->core > 0 ? steps[narg] : 0;
+    double gp[4] = {NAN, NAN, NAN, NAN}, in[16], out[64];
+    ws_geometry g;
+    int gst = WS_EPARAM;
+    char *ptr[32];
+    for (j = 0; j < narg; j++) ptr[j] = args[j];
+    for (i = 0; i < n; i++) {
+        int st, changed = 0;
+        for (j = 0; j < 4; j++) {
+            double v = rd(ptr[j]);
+            /* recompute the derived geometry only when it changes: in the
+               common case it is one broadcast scalar */
+            if (!(v == gp[j])) { changed = 1; gp[j] = v; }
+        }
+        if (changed) gst = ws_geometry_init(&g, gp[0], gp[1], gp[2], gp[3]);
+        for (j = 0; j < kd->nin; j++) in[j] = rd(ptr[4 + j]);
+        if (gst < 0) st = gst;
+        else st = kd->f(&g, in, out);
+        if (st < 0) for (j = 0; j < nout_d; j++) out[j] = NAN;
+        if (kd->core > 0) {
+            char *o = ptr[4 + kd->nin];
+            for (j = 0; j < nout_d; j++) *(double *)(o + j * core_step) = out[j];
+            *(int *)ptr[4 + kd->nin + 1] = st;
+        } else {
+            for (j = 0; j < kd->nout; j++) *(double *)ptr[4 + kd->nin + j] = out[j];
+            *(int *)ptr[4 + kd->nin + kd->nout] = st;
+        }
+        for (j = 0; j < narg; j++) ptr[j] += steps[j];
+    }
+}
+
+typedef struct {
+    const char *name;
+    kdesc kd;
+    const char *signature;   /* NULL for a plain ufunc */
+    const char *doc;
+} uspec;
+
+static const uspec USPECS[] = {
+    {"geometry", {k_geometry, 0, 6, 0}, NULL, "(alpha,d0,R0,r) -> (h,d,R,z0,k,l,status)"},
+    {"position", {k_position, 2, 2, 0}, NULL, "(alpha,d0,R0,r,psi,theta) -> (y,z,status)"},
+    {"B", {k_B, 3, 1, 0}, NULL, "(alpha,d0,R0,r,psi,theta,v) -> (B,status)"},
+    {"rates", {k_rates, 3, 3, 0}, NULL, "(alpha,d0,R0,r,psi,theta,v) -> (dpsi,dtheta,dphi,status)"},
+    {"field_pseudo", {k_field_pseudo, 2, 2, 0}, NULL, "(alpha,d0,R0,r,psi,theta) -> (psi',theta',status)"},
+    {"jacobian_pseudo", {k_jacobian_pseudo, 2, 4, 0}, NULL, "(alpha,d0,R0,r,psi,theta) -> (J00,J01,J10,J11,status)"},
+    {"first_integral", {k_first_integral, 2, 1, 0}, NULL, "(alpha,d0,R0,r,psi,theta) -> (Phi,status)"},
+    {"frequencies", {k_frequencies, 1, 2, 0}, NULL, "(alpha,d0,R0,r,v) -> (omega,omega_K,status)"},
+    {"equivalent_conicity", {k_equivalent_conicity, 2, 1, 0}, NULL, "(alpha,d0,R0,r,v,omega) -> (h*,status)"},
+    {"joly_conicity", {k_joly, 1, 1, 0}, NULL, "(alpha,d0,R0,r,r_w) -> (h*,status)"},
+    {"linearise", {k_linearise, 1, 9, 0}, NULL, "(alpha,d0,R0,r,v) -> (a01,b10,omega,a03,a21,b30,b12,lyapunov,spin_rate,status)"},
+    {"fixed_points", {k_fixed_points, 0, 5, 0}, NULL, "(alpha,d0,R0,r) -> (nsaddle,psi_saddle,eig_saddle,eig_origin,psi_singular,status)"},
+    {"contact", {k_contact, 4, 0, CONTACT_LEN}, "(),(),(),(),(),(),(),()->(26),()",
+     "(alpha,d0,R0,r,psi,theta,phi,x) -> (packed[26],status)"},
+    {"orbit", {k_orbit, 2, 6, 0}, NULL,
+     "(alpha,d0,R0,r,kind,amplitude) -> (psi_max,theta_max,y_max,level,tau_period,wavelength,status)"},
+    {"orbit_point", {k_orbit_point, 2, 2, 0}, NULL, "(alpha,d0,R0,r,psi_max,u) -> (psi,theta,status)"},
+    {"orbit_limits", {k_orbit_limits, 0, 2, 0}, NULL, "(alpha,d0,R0,r) -> (psi_lim,level_lim,status)"},
+};
+#define NUFUNC ((int)(sizeof USPECS / sizeof USPECS[0]))
+
+static PyUFuncGenericFunction LOOPS[NUFUNC][1];
+static void *DATA[NUFUNC][1];
+static char TYPES[NUFUNC][48];
+
+static int add_ufuncs(PyObject *m)
+{
+    int u, j;
+    for (u = 0; u < NUFUNC; u++) {
+        const uspec *s = &USPECS[u];
+        int nin = 4 + s->kd.nin, nout = (s->kd.core > 0 ? 1 : s->kd.nout) + 1;
+        PyObject *f;
+        LOOPS[u][0] = generic_loop;
+        DATA[u][0] = (void *)&s->kd;
+        for (j = 0; j < nin + nout - 1; j++) TYPES[u][j] = NPY_DOUBLE;
+        TYPES[u][nin + nout - 1] = NPY_INT;
+        if (s->signature)
+            f = PyUFunc_FromFuncAndDataAndSignature(LOOPS[u], DATA[u], TYPES[u], 1, nin, nout,
+                                                    PyUFunc_None, s->name, s->doc, 0, s->signature);
+        else
+            f = PyUFunc_FromFuncAndData(LOOPS[u], DATA[u], TYPES[u], 1, nin, nout,
+                                        PyUFunc_None, s->name, s->doc, 0);
+        if (f == NULL) return -1;
+        if (PyModule_AddObject(m, s->name, f) < 0) { Py_DECREF(f); return -1; }
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------- module */
+
+static PyObject *py_geometry_from_hlk(PyObject *self, PyObject *args)
+{
+    double h, l, k, d;
+    ws_geometry g;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "dddd", &h, &l, &k, &d)) return NULL;
+    if (ws_geometry_from_hlk(&g, h, l, k, d) != WS_OK) {
+        PyErr_SetString(PyExc_ValueError,
+                        "dimensionless geometry out of range: need h > 0, 0 < l < 1, k > 1 - l, d > 0");
+        return NULL;
+    }
+    return Py_BuildValue("dddd", g.alpha, g.d0, g.R0, g.r);
+}
+
+static PyMethodDef METHODS[] = {
+    {"geometry_from_hlk", py_geometry_from_hlk, METH_VARARGS,
+     "geometry_from_hlk(h, l, k, d) -> (alpha, d0, R0, r), inverting eq. (27)."},
+    {NULL, NULL, 0, NULL}
+};
+
+static struct PyModuleDef MODULE = {
+    PyModuleDef_HEAD_INIT, "_core",
+    "C core of wheelset: NumPy ufuncs over the exact kinematics (see wheelset/__init__.py).",
+    -1, METHODS, NULL, NULL, NULL, NULL
+};
+
+PyMODINIT_FUNC PyInit__core(void)
+{
+    PyObject *m;
+    import_array();     /* returns NULL with an ImportError set on failure */
+    import_umath();
+    m = PyModule_Create(&MODULE);
+    if (m == NULL) return NULL;
+    if (add_ufuncs(m) < 0) { Py_DECREF(m); return NULL; }
+#define ADDINT(name) if (PyModule_AddIntConstant(m, #name, name) < 0) goto fail
+    ADDINT(WS_OK); ADDINT(WS_EPARAM); ADDINT(WS_EDOMAIN); ADDINT(WS_ESINGULAR);
+    ADDINT(WS_ENONFINITE); ADDINT(WS_EMAXSTEPS); ADDINT(WS_ESTEPSIZE); ADDINT(WS_ENOORBIT);
+    ADDINT(WS_ECONVERGE); ADDINT(WS_ERHS); ADDINT(WS_EBUFFER); ADDINT(WS_WCONE);
+    ADDINT(WS_WTERMINAL);
+    ADDINT(WS_AMP_PSI); ADDINT(WS_AMP_THETA); ADDINT(WS_AMP_Y); ADDINT(WS_AMP_LEVEL);
+#undef ADDINT
+    return m;
+fail:
+    Py_DECREF(m);
+    return NULL;
+}

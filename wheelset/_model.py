@@ -1,0 +1,500 @@
+"""The :class:`Wheelset` geometry and every pointwise quantity of the model.
+
+Equation numbers refer to Antali, Stepan & Hogan (2015), "Kinematic
+oscillations of railway wheelsets" (``paper``); corrections to the paper are
+marked *corrected* and listed in the README.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _core
+from ._errors import as_float_array, check_status, real_scalar, scalar_or_array
+
+__all__ = ["Wheelset", "Contact", "Linearisation", "FixedPoints", "OrbitInfo", "Orbit"]
+
+_S = scalar_or_array
+
+
+def _fmt(x):
+    return np.array2string(np.asarray(x), precision=6, threshold=6, edgeitems=2) \
+        if np.ndim(x) else f"{float(x):.6g}"
+
+
+@dataclass(frozen=True, repr=False)
+class Contact:
+    """The contact configuration of a pose (arrays broadcast over the inputs).
+
+    Index 0 of the last axis of the two-element fields is the left contact
+    (``+``, the rail at ``y = +d``), index 1 the right contact (``-``).
+
+    Attributes
+    ----------
+    y, z : ndarray
+        Lateral and vertical position of the centre [m], eq. (34) and
+        eq. (35) corrected (``z = 0`` in steady rolling).
+    chi, delta : ndarray, shape (..., 2)
+        Wheel surface parameters of eq. (15) [m], [rad].
+    xi, gamma : ndarray, shape (..., 2)
+        Rail surface parameters of eq. (14) [m], [rad].
+    points : ndarray, shape (..., 2, 3)
+        Track-frame coordinates of the contact points [m].
+    normals : ndarray, shape (..., 2, 3)
+        Unit contact normals, from the wheel into the rail.
+    rolling_radius : ndarray, shape (..., 2)
+        Distance of each contact point from the axle [m] (``R0`` at rest).
+    contact_angle : ndarray, shape (..., 2)
+        Tilt of each normal from the vertical, positive outwards [rad]
+        (``alpha`` at rest).
+    status : ndarray of int
+        ``0``, or ``WS_WCONE`` (1) where a contact lies off its cone's flank.
+    """
+    y: np.ndarray
+    z: np.ndarray
+    chi: np.ndarray
+    delta: np.ndarray
+    xi: np.ndarray
+    gamma: np.ndarray
+    points: np.ndarray
+    normals: np.ndarray
+    rolling_radius: np.ndarray
+    contact_angle: np.ndarray
+    status: np.ndarray
+
+    def __repr__(self):
+        return (f"Contact(y={_fmt(self.y)}, z={_fmt(self.z)}, chi={_fmt(self.chi)}, "
+                f"rolling_radius={_fmt(self.rolling_radius)}, "
+                f"contact_angle={_fmt(self.contact_angle)})")
+
+
+@dataclass(frozen=True)
+class Linearisation:
+    """Linear and cubic coefficients of the field at steady rolling, eqs. (54)-(60).
+
+    ``psi' = a01 theta + a03 theta**3 + a21 theta psi**2`` and
+    ``theta' = b10 psi + b30 psi**3 + b12 psi theta**2`` in physical time
+    (the form of (58)); all in 1/s.  ``omega`` is (56), ``lyapunov`` the
+    Poincare-Lyapunov constant (60) (identically 0: the field is reversible),
+    ``spin_rate`` the steady spin of (53), ``v / R0``.
+    """
+    v: float
+    a01: float
+    b10: float
+    omega: float
+    a03: float
+    a21: float
+    b30: float
+    b12: float
+    lyapunov: float
+    spin_rate: float
+
+
+@dataclass(frozen=True)
+class FixedPoints:
+    """Fixed points and singular lines of the reduced field (Sect. 5, Fig. 5).
+
+    Attributes
+    ----------
+    origin : tuple
+        ``(0, 0)``, steady rolling: a centre with pseudo-time eigenvalues
+        ``+-1j * eig_origin``.
+    saddles : ndarray, shape (n, 2)
+        ``(psi, theta)`` of the saddles on the psi axis (``n`` is 0 or 2).
+    eig_saddle : float
+        Pseudo-time eigenvalues at the saddles are ``+-eig_saddle`` (NaN if none).
+    psi_singular : float
+        The singular lines ``|psi| = atan(1/h)``, where ``|h tan psi| = 1``.
+    """
+    origin: tuple
+    saddles: np.ndarray
+    eig_origin: float
+    eig_saddle: float
+    psi_singular: float
+
+
+@dataclass(frozen=True)
+class OrbitInfo:
+    """Amplitudes and period of closed orbits, from the first integral.
+
+    Arrays broadcast over the requested amplitudes.  ``wavelength`` [m] is the
+    track length of one cycle (``v T``, independent of ``v``); ``tau_period``
+    the period in the pseudo-time of (48); ``level`` the first integral.
+    """
+    psi_max: np.ndarray
+    theta_max: np.ndarray
+    y_max: np.ndarray
+    level: np.ndarray
+    tau_period: np.ndarray
+    wavelength: np.ndarray
+
+
+@dataclass(frozen=True, repr=False)
+class Orbit:
+    """A closed orbit sampled densely without integration (a level set of the first integral)."""
+    psi: np.ndarray
+    theta: np.ndarray
+    info: OrbitInfo
+
+    def __repr__(self):
+        i = self.info
+        return (f"Orbit(n={self.psi.shape[-1]}, psi_max={_fmt(i.psi_max)}, "
+                f"theta_max={_fmt(i.theta_max)}, y_max={_fmt(i.y_max)}, "
+                f"wavelength={_fmt(i.wavelength)})")
+
+
+_AMP_KINDS = (("psi_max", _core.WS_AMP_PSI), ("theta_max", _core.WS_AMP_THETA),
+              ("y_max", _core.WS_AMP_Y), ("level", _core.WS_AMP_LEVEL))
+
+
+class Wheelset:
+    """A bicone wheelset on two cylindrical rails (the paper's Fig. 3, left).
+
+    Parameters
+    ----------
+    alpha : float
+        Half cone angle of the wheel profile, ``0 < alpha < pi/2`` [rad];
+        the conicity is ``h = tan(alpha)``.
+    d0 : float
+        Nominal semi-gauge: lateral distance of each contact point from the
+        centre in steady rolling [m] (0.75 m for standard gauge).
+    R0 : float
+        Nominal rolling radius [m].
+    r : float
+        Radius of the rail cylinders (the rail head's crown radius) [m].
+
+    Notes
+    -----
+    Derived (Fig. 3 caption, *corrected*, and eq. (27)): ``h = tan alpha``,
+    ``d = d0 + r sin alpha``, ``R = R0 + d0 h`` (the paper prints
+    ``R0 - d0 h``), ``z0 = R0 + r cos alpha``, ``k = R/(d h)``,
+    ``l = r sin(alpha)/d``.
+
+    Examples
+    --------
+    >>> import wheelset
+    >>> g = wheelset.Wheelset(alpha=math.atan(0.2), d0=0.75, R0=0.46, r=0.3)
+    >>> round(g.omega(30.0) / g.omega_klingel(30.0), 6)   # 1/sqrt(1 - l), eq. (57)
+    1.038337
+    """
+
+    def __init__(self, alpha, d0, R0, r):
+        alpha = real_scalar(alpha, "alpha")
+        if not 0.0 < alpha < 0.5 * math.pi:
+            raise ValueError(f"alpha must be in (0, pi/2) rad, got {alpha}")
+        vals = [alpha]
+        for name, val in (("d0", d0), ("R0", R0), ("r", r)):
+            vals.append(real_scalar(val, name, positive=True))
+        self._p = tuple(vals)
+        out = _core.geometry(*self._p)
+        check_status(out[-1], self._p, ("alpha", "d0", "R0", "r"))
+        self._h, self._d, self._R, self._z0, self._k, self._l = (float(x) for x in out[:-1])
+        fp = _core.fixed_points(*self._p)
+        self._psi_singular = float(fp[4])
+        lim = _core.orbit_limits(*self._p)
+        self._psi_lim, self._level_lim = float(lim[0]), float(lim[1])
+
+    @classmethod
+    def from_dimensionless(cls, h, l, k, d=1.0):
+        """The geometry with the paper's dimensionless parameters (27).
+
+        Parameters
+        ----------
+        h : float
+            Conicity ``tan alpha``, > 0.
+        l : float
+            ``r sin(alpha) / d``, in (0, 1).
+        k : float
+            ``R / (d h)``, with ``k > 1 - l``.
+        d : float, optional
+            Semi-distance of the rail axes, the length scale [m] (default 1).
+
+        Examples
+        --------
+        The set of the paper's Fig. 5:
+
+        >>> g = Wheelset.from_dimensionless(h=0.5, l=0.1, k=1.36)
+        """
+        h = real_scalar(h, "h", positive=True)
+        l = real_scalar(l, "l")
+        k = real_scalar(k, "k")
+        d = real_scalar(d, "d", positive=True)
+        if not 0.0 < l < 1.0:
+            raise ValueError(f"l must be in (0, 1), got {l}")
+        if not k - 1.0 + l > 0.0:
+            raise ValueError(f"k must be > 1 - l = {1.0 - l:.6g} (so that R0 > 0), got {k}")
+        return cls(*_core.geometry_from_hlk(h, l, k, d))
+
+    # -------------------------------------------------------------- parameters
+    alpha = property(lambda s: s._p[0], doc="Half cone angle [rad].")
+    d0 = property(lambda s: s._p[1], doc="Nominal semi-gauge [m].")
+    R0 = property(lambda s: s._p[2], doc="Nominal rolling radius [m].")
+    r = property(lambda s: s._p[3], doc="Rail radius [m].")
+    h = property(lambda s: s._h, doc="Conicity tan(alpha) [1].")
+    d = property(lambda s: s._d, doc="Semi-distance of the rail axes, d0 + r sin(alpha) [m].")
+    R = property(lambda s: s._R, doc="Base-circle radius of the bicone, R0 + d0 h [m] (corrected).")
+    z0 = property(lambda s: s._z0, doc="Depth of the rail axes below the centre, R0 + r cos(alpha) [m].")
+    k = property(lambda s: s._k, doc="R / (d h), eq. (27) [1].")
+    l = property(lambda s: s._l, doc="r sin(alpha) / d, eq. (27) [1].")
+    psi_singular = property(lambda s: s._psi_singular,
+                            doc="The singular lines |psi| = atan(1/h) [rad].")
+
+    def __repr__(self):
+        return (f"Wheelset(alpha={self.alpha!r}, d0={self.d0!r}, R0={self.R0!r}, r={self.r!r})"
+                f"  # h={self.h:.6g}, d={self.d:.6g}, R={self.R:.6g}, k={self.k:.6g}, l={self.l:.6g}")
+
+    def __eq__(self, other):
+        return isinstance(other, Wheelset) and self._p == other._p
+
+    def __hash__(self):
+        return hash(self._p)
+
+    @property
+    def params(self):
+        """``(alpha, d0, R0, r)``, the independent parameters."""
+        return self._p
+
+    def _call(self, ufunc, args, names, ctx=None):
+        arrs = [as_float_array(a, n) for a, n in zip(args, names)]
+        out = ufunc(*self._p, *arrs)
+        check_status(out[-1], arrs, names, ctx or {"psi_singular": self._psi_singular})
+        return out[:-1], out[-1]
+
+    # ------------------------------------------------------------ frequencies
+    def omega(self, v):
+        """Exact angular frequency of small oscillations at speed ``v``, eq. (56).
+
+        ``omega = (|v| / d0) sqrt(h d / R0) = v / (d (1-l) sqrt(k-1+l))`` [rad/s].
+        """
+        return _S(self._call(_core.frequencies, (v,), ("v",))[0][0])
+
+    def omega_klingel(self, v):
+        """Klingel's approximate angular frequency, eq. (7): ``|v| sqrt(h / (R0 d0))`` [rad/s]."""
+        return _S(self._call(_core.frequencies, (v,), ("v",))[0][1])
+
+    def klingel_ratio(self):
+        """``omega_K / omega = sqrt(1 - l)``, eq. (57)."""
+        return math.sqrt(1.0 - self.l)
+
+    def klingel_error(self):
+        """Relative error of Klingel's frequency, ``1 - omega_K/omega``, eq. (57)."""
+        return 1.0 - self.klingel_ratio()
+
+    def wavelength_klingel(self):
+        """Klingel's wavelength ``2 pi sqrt(R0 d0 / h)`` [m]."""
+        return 2.0 * math.pi / float(self.omega_klingel(1.0))
+
+    def joly_conicity(self, r_w):
+        """Joly's equivalent conicity (9), ``h r_w / (r_w - r)``, for profile radius ``r_w > r``.
+
+        ``r_w = inf`` (the conical wheel) gives ``h``, i.e. Klingel's formula.
+        """
+        (hj,), _ = self._call(_core.joly_conicity, (r_w,), ("r_w",),
+                              {"psi_singular": 0})
+        return _S(hj)
+
+    # --------------------------------------------------------------- geometry
+    def position(self, psi, theta):
+        """Lateral and vertical position ``(y, z)`` of the centre [m].
+
+        Eq. (34), and eq. (35) *corrected* (the printed (35) lacks ``-z0`` and
+        gives ``z = z0`` in steady rolling); ``z = 0`` in steady rolling.
+        """
+        (y, z), _ = self._call(_core.position, (psi, theta), ("psi", "theta"))
+        return _S(y), _S(z)
+
+    def contact(self, psi, theta, phi=0.0, x=0.0):
+        """The full contact configuration, eqs. (14)-(35); see :class:`Contact`."""
+        (packed,), st = self._call(_core.contact, (psi, theta, phi, x),
+                                   ("psi", "theta", "phi", "x"))
+        two = lambda i: packed[..., i:i + 2]
+        return Contact(y=_S(packed[..., 0]), z=_S(packed[..., 1]), chi=two(2), delta=two(4),
+                       xi=two(6), gamma=two(8), rolling_radius=two(10), contact_angle=two(12),
+                       points=packed[..., 14:20].reshape(packed.shape[:-1] + (2, 3)),
+                       normals=packed[..., 20:26].reshape(packed.shape[:-1] + (2, 3)),
+                       status=st)
+
+    def contact_points(self, psi, theta, phi=0.0, x=0.0):
+        """Track-frame coordinates of the two contact points, shape ``(..., 2, 3)``: [left, right]."""
+        return self.contact(psi, theta, phi, x).points
+
+    # ------------------------------------------------------------------ field
+    def B(self, psi, theta, v):
+        """The time scale ``B = d tau / dt`` of eq. (43), with the erratum's factor [1/s]."""
+        (b,), _ = self._call(_core.B, (psi, theta, v), ("psi", "theta", "v"))
+        return _S(b)
+
+    def rates(self, psi, theta, v):
+        """Rates ``(dpsi/dt, dtheta/dt, dphi/dt)`` of rolling without slip at speed ``v``.
+
+        Eqs. (44), (45) *corrected*, (46): ``psi' = -sin(theta) B``,
+        ``theta' = h^2 sin(psi) (k - C) B / (cos^2 psi - h^2 sin^2 psi)``,
+        ``phi' = C B`` with ``C = (cos theta cos psi - l)/cos^2 psi``.
+        The paper's (45) has ``1 - h^2 tan^2 psi`` in the denominator.
+        """
+        out, _ = self._call(_core.rates, (psi, theta, v), ("psi", "theta", "v"))
+        return tuple(_S(o) for o in out)
+
+    def field(self, psi, theta, v=None, time="pseudo"):
+        """The reduced vector field ``(dpsi, dtheta)``.
+
+        ``time="pseudo"``: eqs. (50), (51) *corrected*, with respect to the
+        pseudo-time tau of (48).  ``time="physical"``: (44)-(45), needs ``v``.
+        """
+        if time == "pseudo":
+            out, _ = self._call(_core.field_pseudo, (psi, theta), ("psi", "theta"))
+            return _S(out[0]), _S(out[1])
+        if time == "physical":
+            if v is None:
+                raise TypeError("field(time='physical') needs the speed v")
+            return self.rates(psi, theta, v)[:2]
+        raise ValueError(f"time must be 'pseudo' or 'physical', got {time!r}")
+
+    def jacobian(self, psi, theta):
+        """Jacobian of the pseudo-time field (50)-(51), shape ``(..., 2, 2)``."""
+        out, _ = self._call(_core.jacobian_pseudo, (psi, theta), ("psi", "theta"))
+        return np.stack(out, axis=-1).reshape(np.shape(out[0]) + (2, 2))
+
+    def first_integral(self, psi, theta):
+        """The first integral ``Phi(psi, theta)``, constant along every motion (ours).
+
+        ``Phi = E(0, 0) - E(psi, theta)`` with
+        ``E = cos(theta)/q - A/(q cos psi) - (l/h) atan(q cos(psi)/h)``,
+        ``q = sqrt(1 - h^2 tan^2 psi)``, ``A = h^2 k/(1+h^2) + l``.  Zero in
+        steady rolling, ``~ theta^2/2 + h^2 (k-1+l) psi^2/2`` near it.  Not in
+        the paper; derived from the corrected (51) by an integrating factor.
+        """
+        (e,), _ = self._call(_core.first_integral, (psi, theta), ("psi", "theta"))
+        return _S(e)
+
+    # -------------------------------------------------------- linearisation
+    def linearise(self, v):
+        """Coefficients of (54)-(58), the frequency (56) and the constant (60) at speed ``v``."""
+        v = real_scalar(v, "v")
+        out, _ = self._call(_core.linearise, (v,), ("v",))
+        return Linearisation(v, *(float(o) for o in out))
+
+    def fixed_points(self):
+        """Origin, saddles and singular lines of the reduced field; see :class:`FixedPoints`."""
+        n, psi_s, eig_s, eig_o, psi_sing = (float(x) for x in _core.fixed_points(*self._p)[:-1])
+        saddles = np.array([[-psi_s, 0.0], [psi_s, 0.0]]) if n else np.empty((0, 2))
+        return FixedPoints(origin=(0.0, 0.0), saddles=saddles, eig_origin=eig_o,
+                           eig_saddle=eig_s, psi_singular=psi_sing)
+
+    # ------------------------------------------------------------------ orbits
+    def _amplitude(self, kw):
+        given = [(n, code, kw[n]) for n, code in _AMP_KINDS if kw.get(n) is not None]
+        if len(given) != 1:
+            raise TypeError("give exactly one amplitude: psi_max=, theta_max=, y_max= or level=")
+        name, code, val = given[0]
+        arr = as_float_array(val, name)
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{name} must be finite")
+        if not np.all(arr > 0):
+            raise ValueError(f"{name} must be > 0 (got {arr[~(arr > 0)].flat[0]})")
+        return name, code, arr
+
+    def orbit_info(self, *, psi_max=None, theta_max=None, y_max=None, level=None):
+        """Closed orbits with the given amplitude(s); see :class:`OrbitInfo`.
+
+        Give exactly one of ``psi_max`` (yaw amplitude [rad]), ``theta_max``
+        (pitch amplitude [rad]), ``y_max`` (lateral amplitude [m], e.g.
+        0.003) or ``level`` (value of :meth:`first_integral`).  Periods are
+        computed by quadrature along the level set of the first integral,
+        with the square-root end points removed by ``psi = psi_max sin u``;
+        converged to 1e-14 relative.  Raises ``ValueError`` where no closed
+        orbit exists (beyond the separatrix or the singular lines).
+        """
+        name, code, arr = self._amplitude(dict(psi_max=psi_max, theta_max=theta_max,
+                                               y_max=y_max, level=level))
+        out = _core.orbit(*self._p, float(code), arr)
+        check_status(out[-1], [arr], [name], {"psi_lim": self._psi_lim,
+                                              "level_lim": self._level_lim})
+        return OrbitInfo(*(_S(o) for o in out[:-1]))
+
+    def wavelength(self, *, psi_max=None, theta_max=None, y_max=None, level=None):
+        """Wavelength ``v T`` of the oscillation [m], independent of ``v``.
+
+        With no amplitude: the small-amplitude limit ``2 pi v / omega`` of
+        (56).  With one: the exact nonlinear value (see :meth:`orbit_info`).
+        """
+        kw = dict(psi_max=psi_max, theta_max=theta_max, y_max=y_max, level=level)
+        if all(v is None for v in kw.values()):
+            return 2.0 * math.pi / float(self.omega(1.0))
+        return self.orbit_info(**kw).wavelength
+
+    def period(self, v, *, psi_max=None, theta_max=None, y_max=None, level=None):
+        """Period ``T = wavelength / |v|`` [s] (small-amplitude limit ``2 pi/omega`` if no amplitude)."""
+        v = as_float_array(v, "v")
+        if not np.all(np.isfinite(v)) or np.any(v == 0):
+            raise ValueError("v must be finite and non-zero")
+        lam = self.wavelength(psi_max=psi_max, theta_max=theta_max, y_max=y_max, level=level)
+        return _S(lam / np.abs(v))
+
+    def frequency(self, v, *, psi_max=None, theta_max=None, y_max=None, level=None):
+        """Angular frequency ``2 pi / T`` [rad/s] at the given amplitude (``omega`` of (56) if none)."""
+        return _S(2.0 * math.pi / self.period(v, psi_max=psi_max, theta_max=theta_max,
+                                              y_max=y_max, level=level))
+
+    def equivalent_conicity(self, *, psi_max=None, theta_max=None, y_max=None, level=None):
+        """Equivalent conicity, eq. (8) *corrected*: ``h* = omega^2 R0 d0 / v^2``.
+
+        The conicity that makes Klingel's (7) give the exact frequency.  It is
+        independent of ``v``; with no amplitude it is the linear
+        ``h / (1 - l)``.  The paper prints (8) upside down.
+        """
+        lam = self.wavelength(psi_max=psi_max, theta_max=theta_max, y_max=y_max, level=level)
+        om = 2.0 * math.pi / np.asarray(lam)
+        (hs,), _ = self._call(_core.equivalent_conicity, (1.0, om), ("v", "omega"))
+        return _S(hs)
+
+    def orbit(self, n=256, *, psi_max=None, theta_max=None, y_max=None, level=None):
+        """The closed orbit with one amplitude, sampled at ``n`` points without integration.
+
+        Returns an :class:`Orbit`; ``psi``, ``theta`` run once round the orbit
+        (a closed curve: the first point is not repeated).
+        """
+        n = int(real_scalar(n, "n", positive=True))
+        info = self.orbit_info(psi_max=psi_max, theta_max=theta_max, y_max=y_max, level=level)
+        if np.ndim(info.psi_max):
+            raise TypeError("orbit() takes one amplitude; use orbit_info() for many")
+        u = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
+        psi, theta, st = _core.orbit_point(*self._p, info.psi_max, u)
+        check_status(st, [u], ["u"])
+        return Orbit(psi=psi, theta=theta, info=info)
+
+    def separatrix(self, n=256):
+        """The heteroclinic loop through the two saddles, ``(psi, theta)`` arrays.
+
+        Raises ``ValueError`` if the geometry has no saddles (most railway
+        geometries: ``4 k l > 1``); the closed orbits then reach towards the
+        singular lines.
+        """
+        fp = self.fixed_points()
+        if not len(fp.saddles):
+            raise ValueError("this geometry has no saddles on the psi axis (4 k l > 1 or "
+                             "they lie beyond the singular lines), hence no separatrix")
+        psi_s = fp.saddles[1, 0]
+        u = np.linspace(0.0, 2.0 * math.pi, n + 1)
+        psi, theta, st = _core.orbit_point(*self._p, psi_s, u)
+        return psi, theta
+
+    def nonlinearity(self, amplitude="y_max"):
+        """First amplitude correction of the wavelength: ``lambda ~ lambda0 (1 + c A^2)``.
+
+        ``amplitude`` is ``"y_max"`` (``c`` in 1/m^2), ``"psi_max"`` or
+        ``"theta_max"`` (1/rad^2).  Computed from the exact quadrature at two
+        small amplitudes with Richardson extrapolation.
+        """
+        if amplitude not in ("y_max", "psi_max", "theta_max"):
+            raise ValueError("amplitude must be 'y_max', 'psi_max' or 'theta_max'")
+        lam0 = self.wavelength()
+        # amplitudes small enough for the A^4 term to be negligible but large
+        # enough that lambda/lambda0 - 1 keeps many digits
+        base = {"psi_max": 1e-2, "theta_max": 1e-2 * self.h * math.sqrt(self.k - 1 + self.l),
+                "y_max": 1e-2 * self.d * abs((1 - self.l) * (1 + self.h ** 2)
+                                             - self.k * self.h ** 2) * math.sqrt(self.k - 1 + self.l)}
+        a = base[amplitude] * min(1.0, 0.2 * self._psi_lim)
+        f1 = (self.wavelength(**{amplitude: a}) / lam0 - 1.0) / a ** 2
+        f2 = (self.wavelength(**{amplitude: a / 2}) / lam0 - 1.0) / (a / 2) ** 2
+        return (4.0 * f2 - f1) / 3.0
