@@ -75,6 +75,7 @@ int ws_contact_eval(const ws_geometry *g, double psi, double theta, double phi,
 int ws_B(const ws_geometry *g, double psi, double theta, double v, double *B);
 int ws_rates(const ws_geometry *g, double psi, double theta, double v, double rates[3]);
 int ws_field_pseudo(const ws_geometry *g, double psi, double theta, double f[2]);
+int ws_pseudo_rates(const ws_geometry *g, double psi, double theta, double v, double f[4]);
 int ws_jacobian_pseudo(const ws_geometry *g, double psi, double theta, double J[4]);
 
 /* Linearisation at steady rolling, eqs. (53)-(60) */

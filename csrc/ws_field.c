@@ -108,6 +108,28 @@ int ws_field_pseudo(const ws_geometry *g, double psi, double theta, double f[2])
 }
 
 /*
+ * ws_pseudo_rates - (psi', theta', phi', t') with respect to tau, (48)-(51):
+ * the pseudo-time field with phi' = C and t' = 1/B.  1/B is finite on the
+ * whole strip between the singular lines, also where B itself blows up
+ * (the saddles lie there), so the pseudo-time flow crosses those curves;
+ * beyond them t' < 0 and the motion is not a physical rolling motion.
+ */
+int ws_pseudo_rates(const ws_geometry *g, double psi, double theta, double v, double f[4])
+{
+    ws_trig w;
+    double den;
+    int st = trig(g, psi, theta, &w);
+    if (st) return st;
+    if (!isfinite(v) || v == 0.0) return WS_EPARAM;
+    den = w.C * (g->k - w.C) * g->h * g->h + w.st * w.st * w.q * w.q;
+    f[0] = -w.st;
+    f[1] = theta_pseudo(g, &w);
+    f[2] = w.C;
+    f[3] = den * w.cp * g->d / (v * g->h * w.q);
+    return WS_OK;
+}
+
+/*
  * ws_jacobian_pseudo - Jacobian of the pseudo-time field, row-major
  * J = [d psi'/d psi, d psi'/d theta, d theta'/d psi, d theta'/d theta].
  */

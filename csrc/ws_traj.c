@@ -23,14 +23,8 @@ static int rhs_physical(double t, const double *y, double *f, void *ctx)
 static int rhs_pseudo(double tau, const double *y, double *f, void *ctx)
 {
     const ws_traj *tr = (const ws_traj *)ctx;
-    double B, r[3];
-    int st;
     (void)tau;
-    if ((st = ws_B(&tr->g, y[0], y[1], tr->v, &B))) return st;
-    if ((st = ws_rates(&tr->g, y[0], y[1], tr->v, r))) return st;
-    f[0] = r[0] / B; f[1] = r[1] / B; f[2] = r[2] / B;
-    f[3] = 1.0 / B;                       /* dt/dtau, (48) */
-    return WS_OK;
+    return ws_pseudo_rates(&tr->g, y[0], y[1], tr->v, f);
 }
 
 /* Distance measures to the end of the model, both 1 at the origin scale:
@@ -87,8 +81,8 @@ static int events(double t, const double *y, double *gv, void *ctx)
  * Returned: p
  * Status:  WS_OK or WS_EPARAM.
  * Notes:   two terminal events are always appended: the approach to the
- *          singular lines and to a singular B; the trajectory ends there
- *          with the samples before intact.
+ *          singular lines and (in physical time) to a singular B; the
+ *          trajectory ends there with the samples before intact.
  */
 int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, double rtol, double atol,
                     double max_step, long max_steps)
@@ -118,7 +112,8 @@ int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, double rtol, double atol,
     }
     p->direction[WS_TRAJ_EV_SINGULAR(tr)] = -1;
     p->terminal[WS_TRAJ_EV_SINGULAR(tr)] = 1;
+    /* the pseudo-time flow is defined across a singular B (ws_pseudo_rates) */
     p->direction[WS_TRAJ_EV_BSING(tr)] = -1;
-    p->terminal[WS_TRAJ_EV_BSING(tr)] = 1;
+    p->terminal[WS_TRAJ_EV_BSING(tr)] = tr->pseudo ? 0 : 1;
     return ws_ode_check(p);
 }

@@ -18,6 +18,7 @@
 
 #include "wheelset.h"
 #include "ws_orbit.h"
+#include "ws_traj.h"
 
 /* ---------------------------------------------------------------- kernels */
 
@@ -220,7 +221,119 @@ static PyObject *py_geometry_from_hlk(PyObject *self, PyObject *args)
     return Py_BuildValue("dddd", g.alpha, g.d0, g.R0, g.r);
 }
 
+
+/* ------------------------------------------------------------ simulate */
+
+/*
+ * simulate(params, y0, t0, t1, v, x0, pseudo, rtol, atol, max_step, max_steps,
+ *          margin, t_eval, events) -> dict
+ * Thin: validates, allocates every buffer while holding the GIL, runs the C
+ * integrator without it, and returns whatever was computed with the status.
+ */
+static PyObject *py_simulate(PyObject *self, PyObject *args)
+{
+    double alpha, d0, R0, r, y0[4] = {0, 0, 0, 0}, t0, t1, rtol, atol, max_step, margin;
+    long max_steps;
+    int pseudo, i, n, st;
+    PyObject *t_eval_obj, *events_obj, *result = NULL;
+    PyArrayObject *t_eval = NULL, *y_eval = NULL, *t_steps = NULL, *y_steps = NULL;
+    PyArrayObject *t_ev = NULL, *y_ev = NULL, *which_ev = NULL;
+    ws_traj tr;
+    ws_ode_problem p;
+    ws_ode_output out;
+    npy_intp dims[2];
+    long cap_steps = 0, cap_ev;
+    (void)self;
+    memset(&tr, 0, sizeof tr);
+    memset(&p, 0, sizeof p);
+    memset(&out, 0, sizeof out);
+    if (!PyArg_ParseTuple(args, "(dddd)(ddd)ddddipddldOO", &alpha, &d0, &R0, &r,
+                          &y0[0], &y0[1], &y0[2], &t0, &t1, &tr.v, &tr.x0, &pseudo,
+                          &rtol, &atol, &max_step, &max_steps, &margin,
+                          &t_eval_obj, &events_obj))
+        return NULL;
+    if (ws_geometry_init(&tr.g, alpha, d0, R0, r) != WS_OK) {
+        PyErr_SetString(PyExc_ValueError, "geometry out of range");
+        return NULL;
+    }
+    tr.pseudo = pseudo;
+    tr.margin = margin;
+    n = pseudo ? 4 : 3;
+    events_obj = PySequence_Fast(events_obj, "events must be a sequence");
+    if (events_obj == NULL) return NULL;
+    tr.nuser = (int)PySequence_Fast_GET_SIZE(events_obj);
+    if (tr.nuser > WS_TRAJ_NUSER) {
+        PyErr_Format(PyExc_ValueError, "at most %d events", WS_TRAJ_NUSER);
+        goto fail;
+    }
+    for (i = 0; i < tr.nuser; i++) {
+        PyObject *e = PySequence_Fast_GET_ITEM(events_obj, i);
+        ws_event_spec *es = &tr.ev[i];
+        if (!PyArg_ParseTuple(e, "idii", &es->kind, &es->value, &es->direction, &es->terminal))
+            goto fail;
+    }
+    st = ws_traj_problem(&tr, &p, rtol, atol, max_step, max_steps);
+    if (st != WS_OK) {
+        PyErr_SetString(PyExc_ValueError, "invalid integration options");
+        goto fail;
+    }
+    if (t_eval_obj != Py_None) {
+        t_eval = (PyArrayObject *)PyArray_FROMANY(t_eval_obj, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
+        if (t_eval == NULL) goto fail;
+        dims[0] = PyArray_DIM(t_eval, 0); dims[1] = n;
+        y_eval = (PyArrayObject *)PyArray_ZEROS(2, dims, NPY_DOUBLE, 0);
+        if (y_eval == NULL) goto fail;
+        out.t_eval = (const double *)PyArray_DATA(t_eval);
+        out.n_eval = (long)dims[0];
+        out.y_eval = (double *)PyArray_DATA(y_eval);
+    } else {
+        cap_steps = max_steps + 2;
+        dims[0] = cap_steps; dims[1] = n;
+        t_steps = (PyArrayObject *)PyArray_ZEROS(1, dims, NPY_DOUBLE, 0);
+        y_steps = (PyArrayObject *)PyArray_ZEROS(2, dims, NPY_DOUBLE, 0);
+        if (t_steps == NULL || y_steps == NULL) goto fail;
+        out.t_steps = (double *)PyArray_DATA(t_steps);
+        out.y_steps = (double *)PyArray_DATA(y_steps);
+        out.cap_steps = cap_steps;
+    }
+    /* events per step are few; a generous bound keeps the buffer fixed */
+    cap_ev = tr.nuser ? 4 * max_steps + 64 : 8;
+    if (cap_ev > 4000000) cap_ev = 4000000;
+    dims[0] = cap_ev; dims[1] = n;
+    t_ev = (PyArrayObject *)PyArray_ZEROS(1, dims, NPY_DOUBLE, 0);
+    y_ev = (PyArrayObject *)PyArray_ZEROS(2, dims, NPY_DOUBLE, 0);
+    which_ev = (PyArrayObject *)PyArray_ZEROS(1, dims, NPY_INT, 0);
+    if (t_ev == NULL || y_ev == NULL || which_ev == NULL) goto fail;
+    out.t_ev = (double *)PyArray_DATA(t_ev);
+    out.y_ev = (double *)PyArray_DATA(y_ev);
+    out.which_ev = (int *)PyArray_DATA(which_ev);
+    out.cap_ev = cap_ev;
+
+    Py_BEGIN_ALLOW_THREADS
+    ws_ode_solve(&p, t0, y0, t1, &out);
+    Py_END_ALLOW_THREADS
+
+    result = Py_BuildValue(
+        "{s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:i,s:l,s:l,s:l,s:l,s:l,s:l,s:d}",
+        "t_eval", t_eval ? (PyObject *)t_eval : Py_NewRef(Py_None),
+        "y_eval", y_eval ? (PyObject *)y_eval : Py_NewRef(Py_None),
+        "t_steps", t_steps ? (PyObject *)t_steps : Py_NewRef(Py_None),
+        "y_steps", y_steps ? (PyObject *)y_steps : Py_NewRef(Py_None),
+        "t_ev", (PyObject *)t_ev, "y_ev", (PyObject *)y_ev, "which_ev", (PyObject *)which_ev,
+        "status", out.status, "n_eval_done", out.n_eval_done, "n_steps", out.n_steps,
+        "n_ev", out.n_ev, "nfev", out.nfev, "naccept", out.naccept, "nreject", out.nreject,
+        "t_final", out.t_final);
+    Py_DECREF(events_obj);
+    return result;   /* Py_BuildValue's N stole the array references, also on failure */
+fail:
+    Py_DECREF(events_obj);
+    Py_XDECREF(t_eval); Py_XDECREF(y_eval); Py_XDECREF(t_steps); Py_XDECREF(y_steps);
+    Py_XDECREF(t_ev); Py_XDECREF(y_ev); Py_XDECREF(which_ev);
+    return NULL;
+}
+
 static PyMethodDef METHODS[] = {
+    {"simulate", py_simulate, METH_VARARGS, "Integrate one trajectory (see wheelset.Wheelset.simulate)."},
     {"geometry_from_hlk", py_geometry_from_hlk, METH_VARARGS,
      "geometry_from_hlk(h, l, k, d) -> (alpha, d0, R0, r), inverting eq. (27)."},
     {NULL, NULL, 0, NULL}
@@ -245,6 +358,8 @@ PyMODINIT_FUNC PyInit__core(void)
     ADDINT(WS_ENONFINITE); ADDINT(WS_EMAXSTEPS); ADDINT(WS_ESTEPSIZE); ADDINT(WS_ENOORBIT);
     ADDINT(WS_ECONVERGE); ADDINT(WS_ERHS); ADDINT(WS_EBUFFER); ADDINT(WS_WCONE);
     ADDINT(WS_WTERMINAL);
+    ADDINT(WS_EV_PSI); ADDINT(WS_EV_THETA); ADDINT(WS_EV_Y); ADDINT(WS_EV_YAW_EXT);
+    ADDINT(WS_EV_Y_EXT); ADDINT(WS_EV_PITCH_EXT); ADDINT(WS_EV_X); ADDINT(WS_TRAJ_NUSER);
     ADDINT(WS_AMP_PSI); ADDINT(WS_AMP_THETA); ADDINT(WS_AMP_Y); ADDINT(WS_AMP_LEVEL);
 #undef ADDINT
     return m;

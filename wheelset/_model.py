@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
+from ._dynamics import DynamicsMixin
 from ._errors import as_float_array, check_status, real_scalar, scalar_or_array
 
 __all__ = ["Wheelset", "Contact", "Linearisation", "FixedPoints", "OrbitInfo", "Orbit"]
@@ -147,7 +148,7 @@ _AMP_KINDS = (("psi_max", _core.WS_AMP_PSI), ("theta_max", _core.WS_AMP_THETA),
               ("y_max", _core.WS_AMP_Y), ("level", _core.WS_AMP_LEVEL))
 
 
-class Wheelset:
+class Wheelset(DynamicsMixin):
     """A bicone wheelset on two cylindrical rails (the paper's Fig. 3, left).
 
     Parameters
