@@ -4,7 +4,7 @@ CC ?= cc
 CFLAGS ?= -std=c99 -O2 -Wall -Wextra -pedantic -fno-fast-math
 LDLIBS = -lm
 CORE = ws_geometry.c ws_field.c ws_orbit.c ws_roots.c ws_ode.c ws_traj.c
-BUILD ?= build
+BUILD ?= ./build
 
 all: $(BUILD)/t_wheelset $(BUILD)/t_ode
 
@@ -21,11 +21,11 @@ $(BUILD)/bench_wheelset: bench_wheelset.c $(CORE) $(wildcard *.h) | $(BUILD)
 	$(CC) $(CFLAGS) -o $@ bench_wheelset.c $(CORE) $(LDLIBS)
 
 check: all
-	./$(BUILD)/t_ode
-	./$(BUILD)/t_wheelset
+	$(BUILD)/t_ode
+	$(BUILD)/t_wheelset
 
 bench: $(BUILD)/bench_wheelset
-	./$(BUILD)/bench_wheelset
+	$(BUILD)/bench_wheelset
 
 clean:
 	rm -rf $(BUILD)
