@@ -281,7 +281,7 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
         t_eval = (PyArrayObject *)PyArray_FROMANY(t_eval_obj, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
         if (t_eval == NULL) goto fail;
         dims[0] = PyArray_DIM(t_eval, 0); dims[1] = n;
-        y_eval = (PyArrayObject *)PyArray_ZEROS(2, dims, NPY_DOUBLE, 0);
+        y_eval = (PyArrayObject *)PyArray_EMPTY(2, dims, NPY_DOUBLE, 0);
         if (y_eval == NULL) goto fail;
         out.t_eval = (const double *)PyArray_DATA(t_eval);
         out.n_eval = (long)dims[0];
@@ -289,20 +289,22 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
     } else {
         cap_steps = max_steps + 2;
         dims[0] = cap_steps; dims[1] = n;
-        t_steps = (PyArrayObject *)PyArray_ZEROS(1, dims, NPY_DOUBLE, 0);
-        y_steps = (PyArrayObject *)PyArray_ZEROS(2, dims, NPY_DOUBLE, 0);
+        t_steps = (PyArrayObject *)PyArray_EMPTY(1, dims, NPY_DOUBLE, 0);
+        y_steps = (PyArrayObject *)PyArray_EMPTY(2, dims, NPY_DOUBLE, 0);
         if (t_steps == NULL || y_steps == NULL) goto fail;
         out.t_steps = (double *)PyArray_DATA(t_steps);
         out.y_steps = (double *)PyArray_DATA(y_steps);
         out.cap_steps = cap_steps;
     }
-    /* events per step are few; a generous bound keeps the buffer fixed */
+    /* events per step are few; a generous bound keeps the buffer fixed.  The
+       buffers are left uninitialised: only the filled rows are returned, and
+       untouched pages cost nothing. */
     cap_ev = tr.nuser ? 4 * max_steps + 64 : 8;
     if (cap_ev > 4000000) cap_ev = 4000000;
     dims[0] = cap_ev; dims[1] = n;
-    t_ev = (PyArrayObject *)PyArray_ZEROS(1, dims, NPY_DOUBLE, 0);
-    y_ev = (PyArrayObject *)PyArray_ZEROS(2, dims, NPY_DOUBLE, 0);
-    which_ev = (PyArrayObject *)PyArray_ZEROS(1, dims, NPY_INT, 0);
+    t_ev = (PyArrayObject *)PyArray_EMPTY(1, dims, NPY_DOUBLE, 0);
+    y_ev = (PyArrayObject *)PyArray_EMPTY(2, dims, NPY_DOUBLE, 0);
+    which_ev = (PyArrayObject *)PyArray_EMPTY(1, dims, NPY_INT, 0);
     if (t_ev == NULL || y_ev == NULL || which_ev == NULL) goto fail;
     out.t_ev = (double *)PyArray_DATA(t_ev);
     out.y_ev = (double *)PyArray_DATA(y_ev);

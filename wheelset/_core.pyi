@@ -1,0 +1,57 @@
+# Type stubs for the C extension wheelset._core (see wheelset/_core.c).
+# Every ufunc takes the geometry (alpha, d0, R0, r) as its first four inputs
+# and returns the core's status code per element as its last output.
+from typing import Any
+
+import numpy as np
+
+_ufunc = np.ufunc
+
+geometry: _ufunc          # (alpha,d0,R0,r) -> (h,d,R,z0,k,l,status)
+position: _ufunc          # (...,psi,theta) -> (y,z,status)
+B: _ufunc                 # (...,psi,theta,v) -> (B,status)
+rates: _ufunc             # (...,psi,theta,v) -> (dpsi,dtheta,dphi,status)
+field_pseudo: _ufunc      # (...,psi,theta) -> (psi',theta',status)
+jacobian_pseudo: _ufunc   # (...,psi,theta) -> (J00,J01,J10,J11,status)
+first_integral: _ufunc    # (...,psi,theta) -> (Phi,status)
+frequencies: _ufunc       # (...,v) -> (omega,omega_K,status)
+equivalent_conicity: _ufunc  # (...,v,omega) -> (h*,status)
+joly_conicity: _ufunc     # (...,r_w) -> (h*,status)
+linearise: _ufunc         # (...,v) -> (a01,b10,omega,a03,a21,b30,b12,lyapunov,spin_rate,status)
+fixed_points: _ufunc      # (...) -> (nsaddle,psi_saddle,eig_saddle,eig_origin,psi_singular,status)
+contact: _ufunc           # gufunc (...,psi,theta,phi,x) -> (packed[26],status)
+orbit: _ufunc             # (...,kind,amplitude) -> (psi_max,theta_max,y_max,level,tau_period,wavelength,status)
+orbit_point: _ufunc       # (...,psi_max,u) -> (psi,theta,status)
+orbit_limits: _ufunc      # (...) -> (psi_lim,level_lim,status)
+
+def geometry_from_hlk(h: float, l: float, k: float, d: float, /) -> tuple[float, float, float, float]: ...
+def simulate(params: tuple[float, float, float, float], y0: tuple[float, float, float],
+             t0: float, t1: float, v: float, x0: float, pseudo: bool, rtol: float, atol: float,
+             max_step: float, max_steps: int, margin: float, t_eval: Any,
+             events: list[tuple[int, float, int, int]], /) -> dict[str, Any]: ...
+
+WS_OK: int
+WS_EPARAM: int
+WS_EDOMAIN: int
+WS_ESINGULAR: int
+WS_ENONFINITE: int
+WS_EMAXSTEPS: int
+WS_ESTEPSIZE: int
+WS_ENOORBIT: int
+WS_ECONVERGE: int
+WS_ERHS: int
+WS_EBUFFER: int
+WS_WCONE: int
+WS_WTERMINAL: int
+WS_EV_PSI: int
+WS_EV_THETA: int
+WS_EV_Y: int
+WS_EV_YAW_EXT: int
+WS_EV_Y_EXT: int
+WS_EV_PITCH_EXT: int
+WS_EV_X: int
+WS_TRAJ_NUSER: int
+WS_AMP_PSI: int
+WS_AMP_THETA: int
+WS_AMP_Y: int
+WS_AMP_LEVEL: int
