@@ -247,7 +247,7 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
     memset(&tr, 0, sizeof tr);
     memset(&p, 0, sizeof p);
     memset(&out, 0, sizeof out);
-    if (!PyArg_ParseTuple(args, "(dddd)(ddd)ddddipddldOO", &alpha, &d0, &R0, &r,
+    if (!PyArg_ParseTuple(args, "(dddd)(ddd)ddddpdddldOO", &alpha, &d0, &R0, &r,
                           &y0[0], &y0[1], &y0[2], &t0, &t1, &tr.v, &tr.x0, &pseudo,
                           &rtol, &atol, &max_step, &max_steps, &margin,
                           &t_eval_obj, &events_obj))

@@ -61,8 +61,11 @@ def _parse_events(events):
                             "like {'name': 'psi', 'value': 0.01, 'direction': 1, 'terminal': 2}")
         ev = dict(ev)
         name = ev.pop("name", None)
-        direction = int(ev.pop("direction", 0))
-        terminal = int(ev.pop("terminal", 0))
+        direction = ev.pop("direction", 0)
+        terminal = ev.pop("terminal", 0)
+        for key, val in (("direction", direction), ("terminal", terminal)):
+            if isinstance(val, bool) or not isinstance(val, (int, np.integer)):
+                raise TypeError(f"event {key} must be an integer, got {val!r}")
         value = ev.pop("value", None)
         if ev:
             raise TypeError(f"unknown event keys {sorted(ev)}")
@@ -184,7 +187,7 @@ class DynamicsMixin:
 
     def simulate(self, psi0, theta0, t_span, v, phi0=0.0, x0=0.0, *, rtol=1e-10, atol=1e-12,
                  t_eval=None, max_step=math.inf, max_steps=200000, events=None,
-                 time="physical", margin=1e-9):
+                 time="physical", margin=1e-6):
         """Integrate the motion from ``(psi0, theta0)`` at speed ``v``.
 
         Parameters
@@ -239,9 +242,12 @@ class DynamicsMixin:
         if time not in ("physical", "pseudo"):
             raise ValueError(f"time must be 'physical' or 'pseudo', got {time!r}")
         try:
-            t0, t1 = (real_scalar(t, "t_span") for t in t_span)
+            pair = tuple(t_span)
         except TypeError:
             raise TypeError("t_span must be a pair (t0, t1) of finite numbers") from None
+        if len(pair) != 2:
+            raise ValueError(f"t_span must be a pair (t0, t1), got {len(pair)} values")
+        t0, t1 = (real_scalar(t, "t_span") for t in pair)
         rtol = real_scalar(rtol, "rtol")
         if not 0.0 < rtol < 1.0:
             raise ValueError(f"rtol must be in (0, 1), got {rtol}")
@@ -299,6 +305,10 @@ class DynamicsMixin:
             domain_b = which[-1] == nuser + 1
             message = _DOMAIN_B if domain_b else _DOMAIN_SINGULAR
             status = _core.WS_ESINGULAR if domain_b else _core.WS_EDOMAIN
+        if status == _core.WS_ESTEPSIZE and m:
+            # The step size collapses just before a domain event can fire when
+            # the field blows up fast; name the cause from the last state.
+            message = self._domain_message(Y[m - 1, 0], Y[m - 1, 1], v, pseudo) or message
         t = Y[:, 3] if pseudo else s
         psi, theta, phi = Y[:, 0].copy(), Y[:, 1].copy(), Y[:, 2].copy()
         y, z = self.position(psi, theta) if m else (np.empty(0), np.empty(0))
@@ -310,6 +320,20 @@ class DynamicsMixin:
                           y_events=y_events, event_names=names, status=int(status),
                           message=message, nfev=r["nfev"], naccept=r["naccept"],
                           nreject=r["nreject"], v=v, geometry=self)
+
+    def _domain_message(self, psi, theta, v, pseudo):
+        q2 = 1.0 - (self.h * math.tan(psi)) ** 2
+        if q2 < 1e-3:
+            return _DOMAIN_SINGULAR.replace("fell below margin", f"= {q2:.2g}")
+        if not pseudo:
+            try:
+                ratio = abs(float(self.B(psi, theta, v)) / float(self.B(0.0, 0.0, v)))
+            except ValueError:
+                ratio = math.inf
+            if ratio > 1e3:
+                return _DOMAIN_B.replace("(its denominator fell below margin times its value "
+                                         "at rest)", f"(B = {ratio:.3g} times its value at rest)")
+        return None
 
     def phase_portrait(self, psi0, theta0, t_span, v=1.0, *, time="pseudo", n_eval=400,
                        workers=None, **kwargs):
