@@ -8,6 +8,7 @@
  * Fig. 3 caption.  tests/ proves them against a numerical contact solver.
  */
 #include <math.h>
+#include <float.h>
 #include "wheelset.h"
 
 #ifndef M_PI
@@ -63,7 +64,9 @@ int ws_geometry_from_hlk(ws_geometry *g, double h, double l, double k, double d)
     double alpha, r, d0, R0;
     if (!finite_positive(h) || !finite_positive(d) || !isfinite(k)) return WS_EPARAM;
     if (!(isfinite(l) && l > 0.0 && l < 1.0)) return WS_EPARAM;
-    if (!(k - 1.0 + l > 0.0)) return WS_EPARAM;
+    /* R0 = d h (k - 1 + l) must be positive, and not merely by rounding:
+       k = 0.9, l = 0.1 gives k - 1 + l = 2.8e-17 */
+    if (!(k + l - 1.0 > 8.0 * DBL_EPSILON * (1.0 + fabs(k)))) return WS_EPARAM;
     alpha = atan(h);
     r = l * d * sqrt(1.0 + h * h) / h;
     d0 = d * (1.0 - l);
@@ -161,6 +164,39 @@ static void rot(double cp, double sp, double ct, double st, const double v[3], d
     o[2] = st * a1 + ct * v[2];
 }
 
+/* Axial wheel coordinates chi+, chi- of the contacts, from (29) in the form
+   chi+ - chi- + 2 r sin(alpha) = 2 (d cos theta - h R' sin psi tan psi) / (cos psi q^2),
+   R' = R + r sqrt(1 + h^2), and (30). */
+static void axial(const ws_geometry *g, double psi, double theta, double q, double chi[2])
+{
+    double h = g->h, Rp = g->R + g->r * sqrt(1.0 + h * h);
+    double diff = 2.0 * (g->d * cos(theta) - h * Rp * sin(psi) * tan(psi)) / (cos(psi) * q * q)
+                  - 2.0 * g->r * sin(g->alpha);
+    double sum = -2.0 * g->d * sin(theta) / (h * q);
+    chi[0] = 0.5 * (sum + diff);
+    chi[1] = 0.5 * (sum - diff);
+}
+
+/*
+ * ws_flank_margin - how far both contacts are from the edges of their cone
+ * flanks: min(rho+/R0, rho-/R0, chi+/d0, -chi-/d0), 1 in steady rolling.
+ * Where it reaches 0 a contact arrives at a cone apex (rolling radius 0)
+ * or at the central ridge chi = 0, and the single-contact model ends.
+ * Status:  WS_OK, WS_EDOMAIN, WS_ENONFINITE.
+ */
+int ws_flank_margin(const ws_geometry *g, double psi, double theta, double *m)
+{
+    double q, chi[2], r0, r1;
+    int st = qfactor(g, psi, &q);
+    if (st) return st;
+    if (!isfinite(theta)) return WS_ENONFINITE;
+    axial(g, psi, theta, q, chi);
+    r0 = (g->R - g->h * chi[0]) / g->R0;
+    r1 = (g->R + g->h * chi[1]) / g->R0;
+    *m = fmin(fmin(r0, r1), fmin(chi[0], -chi[1]) / g->d0);
+    return WS_OK;
+}
+
 /*
  * ws_contact_eval - the full contact configuration for a pose.
  * Given:   g; psi, theta as for ws_position; phi spin [rad]; x along track [m]
@@ -178,19 +214,13 @@ static void rot(double cp, double sp, double ct, double st, const double v[3], d
 int ws_contact_eval(const ws_geometry *g, double psi, double theta, double phi,
                     double x, ws_contact *c)
 {
-    double q, y, z, h = g->h, H = sqrt(1.0 + g->h * g->h);
-    double cp = cos(psi), sp = sin(psi), ct = cos(theta), st = sin(theta), t = tan(psi);
-    double Rp = g->R + g->r * H, sa = sin(g->alpha);
-    double diff, sum, chi[2];
+    double q, y, z, h = g->h, H = sqrt(1.0 + g->h * g->h), cp, sp, ct, st, t, chi[2];
     int i, st_ = ws_position(g, psi, theta, &y, &z), status = WS_OK;
     if (st_) return st_;
     if (!isfinite(phi) || !isfinite(x)) return WS_ENONFINITE;
     qfactor(g, psi, &q);
-    /* (29) in the form chi+ - chi- + 2 r sin(alpha) = 2 (d cos theta - h R' sin psi tan psi)/(cos psi q^2) */
-    diff = 2.0 * (g->d * ct - h * Rp * sp * t) / (cp * q * q) - 2.0 * g->r * sa;
-    sum = -2.0 * g->d * st / (h * q);                       /* (30) */
-    chi[0] = 0.5 * (sum + diff);
-    chi[1] = 0.5 * (sum - diff);
+    axial(g, psi, theta, q, chi);
+    cp = cos(psi); sp = sin(psi); ct = cos(theta); st = sin(theta); t = tan(psi);
     c->y = y; c->z = z;
     for (i = 0; i < 2; i++) {
         double s = i == 0 ? 1.0 : -1.0;       /* +1 left, -1 right */

@@ -148,18 +148,24 @@ static int psim_from_level(const ws_geometry *g, double level, double psi_lim, d
 }
 
 /* max |y| along the orbit with yaw amplitude psim: a scan, then a golden-
-   section refinement of the best cell (y is not monotone on large orbits). */
-static int ymax_of(const ws_geometry *g, const orbit_ctx *o, double *ymax)
+   section refinement of the best cell (y is not monotone on large orbits);
+   also the smallest flank margin (ws_flank_margin) seen by the scan. */
+static int ymax_of(const ws_geometry *g, const orbit_ctx *o, double *ymax, double *flank)
 {
     enum { NS = 48 };
-    double best = -1.0, ubest = 0.0, a, b, y, z, th;
+    double best = -1.0, ubest = 0.0, a, b, y, z, th, fl;
     int i, st;
+    *flank = INFINITY;
     for (i = 0; i <= NS; i++) {
         double u = 0.5 * M_PI * i / NS, cu2 = cos(0.5 * u), su2 = sin(0.5 * u);
         double psi = o->psim * sin(u), dpsi = o->psim * (cu2 - su2) * (cu2 - su2);
         if ((st = theta_on_orbit(o, psi, dpsi, &th))) return st;
         if ((st = ws_position(g, psi, th, &y, &z)) < 0) return st;
         if (fabs(y) > best) { best = fabs(y); ubest = u; }
+        /* the flank margin is symmetric under G1 and G2, so one quarter of
+           the orbit tells it for all four */
+        if ((st = ws_flank_margin(g, psi, th, &fl)) < 0) return st;
+        if (fl < *flank) *flank = fl;
     }
     a = ubest - 0.5 * M_PI / NS; b = ubest + 0.5 * M_PI / NS;
     if (a < 0.0) a = 0.0;
@@ -185,10 +191,10 @@ static int y_fn(double psim, void *ctx, double *f)
 {
     y_ctx *c = (y_ctx *)ctx;
     orbit_ctx o;
-    double ym;
+    double ym, fl;
     int st = orbit_init(c->g, psim, &o);
     if (st) return st;
-    if ((st = ymax_of(c->g, &o, &ym))) return st;
+    if ((st = ymax_of(c->g, &o, &ym, &fl))) return st;
     *f = ym - c->target;
     return WS_OK;
 }
@@ -197,13 +203,15 @@ static int y_fn(double psim, void *ctx, double *f)
  * ws_orbit_solve - the closed orbit with a given amplitude, and its period.
  * Given:   g; kind WS_AMP_*; amplitude > 0 in the unit of its kind
  * Returned: info (all amplitudes of the orbit, its level, periods)
- * Status:  WS_OK; WS_EPARAM (bad kind or amplitude); WS_ENOORBIT (beyond
+ * Status:  WS_OK; WS_WCONE (the orbit exists but a contact leaves its cone
+ *          flank on it, so it is not a motion of the physical wheelset);
+ *          WS_EPARAM (bad kind or amplitude); WS_ENOORBIT (beyond
  *          the separatrix or the singular lines: no closed orbit exists);
  *          WS_ESINGULAR (B singular on the orbit); WS_ECONVERGE.
  */
 int ws_orbit_solve(const ws_geometry *g, int kind, double amplitude, ws_orbit_info *info)
 {
-    double psi_lim, level_lim, psim, lev;
+    double psi_lim, level_lim, psim, lev, flank;
     orbit_ctx o;
     int st;
     if (!(isfinite(amplitude) && amplitude > 0.0)) return WS_EPARAM;
@@ -255,8 +263,9 @@ int ws_orbit_solve(const ws_geometry *g, int kind, double amplitude, ws_orbit_in
     info->psi_max = psim;
     info->level = lev;
     info->theta_max = 2.0 * asin(sqrt(0.5 * lev));
-    if ((st = ymax_of(g, &o, &info->y_max))) return st;
-    return periods(&o, &info->tau_period, &info->wavelength);
+    if ((st = ymax_of(g, &o, &info->y_max, &flank))) return st;
+    if ((st = periods(&o, &info->tau_period, &info->wavelength))) return st;
+    return flank > 0.0 ? WS_OK : WS_WCONE;
 }
 
 int ws_orbit_point(const ws_geometry *g, double psi_max, double u, double *psi, double *theta)

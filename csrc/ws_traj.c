@@ -41,11 +41,13 @@ static void domain_measures(const ws_geometry *g, double psi, double theta, doub
 static int events(double t, const double *y, double *gv, void *ctx)
 {
     const ws_traj *tr = (const ws_traj *)ctx;
-    double psi = y[0], theta = y[1], time = tr->pseudo ? y[3] : t, q2, bden, yy, zz, f[2];
+    double psi = y[0], theta = y[1], time = tr->pseudo ? y[3] : t, q2, bden, fl, yy, zz, f[2];
     int i, st;
     domain_measures(&tr->g, psi, theta, &q2, &bden);
     gv[WS_TRAJ_EV_SINGULAR(tr)] = q2 - tr->margin;
     gv[WS_TRAJ_EV_BSING(tr)] = bden - tr->margin;
+    if ((st = ws_flank_margin(&tr->g, psi, theta, &fl))) return st;
+    gv[WS_TRAJ_EV_FLANK(tr)] = fl - tr->margin;
     for (i = 0; i < tr->nuser; i++) {
         const ws_event_spec *e = &tr->ev[i];
         switch (e->kind) {
@@ -80,9 +82,10 @@ static int events(double t, const double *y, double *gv, void *ctx)
  *          max_steps > 0
  * Returned: p
  * Status:  WS_OK or WS_EPARAM.
- * Notes:   two terminal events are always appended: the approach to the
- *          singular lines and (in physical time) to a singular B; the
- *          trajectory ends there with the samples before intact.
+ * Notes:   three domain events are always appended: the approach to the
+ *          singular lines, and (terminal in physical time only) to a
+ *          singular B and to the edge of a cone flank; the trajectory ends
+ *          there with the samples before intact.
  */
 int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, double rtol, double atol,
                     double max_step, long max_steps)
@@ -104,7 +107,7 @@ int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, double rtol, double atol,
     p->first_step = 0.0;
     p->fixed_step = 0.0;
     p->max_steps = max_steps;
-    p->nevents = tr->nuser + 2;
+    p->nevents = tr->nuser + 3;
     p->events = events;
     for (i = 0; i < tr->nuser; i++) {
         p->direction[i] = tr->ev[i].direction;
@@ -115,5 +118,9 @@ int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, double rtol, double atol,
     /* the pseudo-time flow is defined across a singular B (ws_pseudo_rates) */
     p->direction[WS_TRAJ_EV_BSING(tr)] = -1;
     p->terminal[WS_TRAJ_EV_BSING(tr)] = tr->pseudo ? 0 : 1;
+    /* likewise the flank edges: the paper's Fig. 5 draws the pseudo-time
+       field beyond them, but a physical motion ends there */
+    p->direction[WS_TRAJ_EV_FLANK(tr)] = -1;
+    p->terminal[WS_TRAJ_EV_FLANK(tr)] = tr->pseudo ? 0 : 1;
     return ws_ode_check(p);
 }

@@ -16,7 +16,7 @@
 #define WS_EV_Y_EXT    4   /* dy/dt: lateral extrema                                   */
 #define WS_EV_PITCH_EXT 5  /* theta' of (51): pitch extrema                            */
 #define WS_EV_X        6   /* x - value: passing a track position                      */
-#define WS_TRAJ_NUSER (WS_ODE_EMAX - 2)
+#define WS_TRAJ_NUSER (WS_ODE_EMAX - 3)
 
 typedef struct {
     int kind;        /* WS_EV_*            */
@@ -32,15 +32,17 @@ typedef struct {
     double x0;       /* track position at t = 0 [m]                */
     int pseudo;      /* 0: state (psi, theta, phi), independent t;
                         1: state (psi, theta, phi, t), independent tau */
-    double margin;   /* domain events fire at q^2 = margin and at a
-                        normalised B denominator = margin            */
+    double margin;   /* domain events fire at q^2 = margin, at a
+                        normalised B denominator = margin and at a
+                        flank margin (ws_flank_margin) = margin      */
     int nuser;
     ws_event_spec ev[WS_TRAJ_NUSER];
 } ws_traj;
 
-/* Index of the two built-in terminal domain events in the event vector. */
-#define WS_TRAJ_EV_SINGULAR(tr) ((tr)->nuser)      /* |h tan psi| -> 1 */
-#define WS_TRAJ_EV_BSING(tr)    ((tr)->nuser + 1)  /* B -> infinity    */
+/* Index of the three built-in domain events in the event vector. */
+#define WS_TRAJ_EV_SINGULAR(tr) ((tr)->nuser)      /* |h tan psi| -> 1               */
+#define WS_TRAJ_EV_BSING(tr)    ((tr)->nuser + 1)  /* B -> infinity                  */
+#define WS_TRAJ_EV_FLANK(tr)    ((tr)->nuser + 2)  /* a contact leaves its cone flank */
 
 int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, double rtol, double atol,
                     double max_step, long max_steps);

@@ -13,6 +13,7 @@
 #define NPY_NO_DEPRECATED_API NPY_1_25_API_VERSION
 #include <numpy/arrayobject.h>
 #include <numpy/ufuncobject.h>
+#include <fenv.h>
 #include <math.h>
 #include <string.h>
 
@@ -147,6 +148,10 @@ static void generic_loop(char **args, npy_intp const *dims, npy_intp const *step
         }
         for (j = 0; j < narg; j++) ptr[j] += steps[j];
     }
+    /* Failures are reported per element through the status output; the
+       floating-point flags they leave (e.g. cos(NaN)) would only make NumPy
+       print a second, vaguer warning. */
+    feclearexcept(FE_ALL_EXCEPT);
 }
 
 typedef struct {

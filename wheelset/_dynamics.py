@@ -41,6 +41,8 @@ _STATUS_MESSAGES = {
 }
 _DOMAIN_SINGULAR = ("The trajectory reached the singular line |h tan psi| = 1 "
                     "(1 - h^2 tan^2 psi fell below margin): the single-contact model ends here.")
+_DOMAIN_FLANK = ("A contact reached the edge of its cone flank (a cone apex, rolling radius 0, "
+                 "or the central ridge chi = 0): the single-contact model ends here.")
 _DOMAIN_B = ("The trajectory reached a singular B(psi, theta) of (43) (its denominator fell "
              "below margin times its value at rest): the model ends here.")
 
@@ -302,9 +304,9 @@ class DynamicsMixin:
         nuser = len(specs)
         message = _STATUS_MESSAGES.get(status, f"C core status {status}")
         if status == _core.WS_WTERMINAL and nev and which[-1] >= nuser:
-            domain_b = which[-1] == nuser + 1
-            message = _DOMAIN_B if domain_b else _DOMAIN_SINGULAR
-            status = _core.WS_ESINGULAR if domain_b else _core.WS_EDOMAIN
+            message, status = [(_DOMAIN_SINGULAR, _core.WS_EDOMAIN),
+                               (_DOMAIN_B, _core.WS_ESINGULAR),
+                               (_DOMAIN_FLANK, _core.WS_EDOMAIN)][which[-1] - nuser]
         if status == _core.WS_ESTEPSIZE and m:
             # The step size collapses just before a domain event can fire when
             # the field blows up fast; name the cause from the last state.
@@ -325,6 +327,8 @@ class DynamicsMixin:
         q2 = 1.0 - (self.h * math.tan(psi)) ** 2
         if q2 < 1e-3:
             return _DOMAIN_SINGULAR.replace("fell below margin", f"= {q2:.2g}")
+        if not pseudo and np.any(self.contact(psi, theta).status != 0):
+            return _DOMAIN_FLANK
         if not pseudo:
             try:
                 ratio = abs(float(self.B(psi, theta, v)) / float(self.B(0.0, 0.0, v)))

@@ -5,6 +5,7 @@ the one place that turns those codes into ``ValueError`` messages naming the
 parameter and its allowed range.
 """
 import numbers
+import warnings
 
 import numpy as np
 
@@ -15,14 +16,30 @@ _MESSAGES = {
     _core.WS_EPARAM: "a parameter is outside its allowed range",
     _core.WS_EDOMAIN: "state outside the model's domain: it requires |psi| < pi/2 and "
                       "|h tan psi| < 1, i.e. |psi| < {psi_singular:.6g} rad (the singular lines)",
-    _core.WS_ESINGULAR: "B(psi, theta) of eq. (43) is singular here: the no-slip rolling "
-                        "constraints have no solution, the model ends",
+    _core.WS_ESINGULAR: "B(psi, theta) of eq. (43) is singular or negative here (its "
+                        "denominator is <= 0): rolling without slip has no solution at this "
+                        "state, which lies beyond the model's physical domain (check "
+                        "Wheelset.contact(...).status: the contacts leave the cone flanks first)",
     _core.WS_ENONFINITE: "non-finite input (NaN or inf)",
     _core.WS_ENOORBIT: "no closed orbit exists at this amplitude: it lies beyond the "
                        "separatrix or the singular lines (largest closed orbit: psi_max < "
                        "{psi_lim:.6g} rad, first-integral level < {level_lim:.6g})",
     _core.WS_ECONVERGE: "the computation did not converge (too close to the separatrix?)",
 }
+
+
+class ModelDomainWarning(UserWarning):
+    """A result exists mathematically but leaves the physical model's domain."""
+
+
+def warn_cone(status, what):
+    """Warn if any element has the core's WS_WCONE status."""
+    n = int(np.sum(np.asarray(status) == _core.WS_WCONE))
+    if n:
+        warnings.warn(f"{what}: at {n} of {np.size(status)} elements a contact point leaves "
+                      "its cone flank (passes a cone apex or the central ridge); the "
+                      "single-contact bicone model does not describe that motion",
+                      ModelDomainWarning, stacklevel=3)
 
 
 def as_float_array(value, name):

@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _core
 from ._dynamics import DynamicsMixin
-from ._errors import as_float_array, check_status, real_scalar, scalar_or_array
+from ._errors import as_float_array, check_status, real_scalar, scalar_or_array, warn_cone
 
 __all__ = ["Wheelset", "Contact", "Linearisation", "FixedPoints", "OrbitInfo", "Orbit"]
 
@@ -222,7 +222,7 @@ class Wheelset(DynamicsMixin):
         d = real_scalar(d, "d", positive=True)
         if not 0.0 < l < 1.0:
             raise ValueError(f"l must be in (0, 1), got {l}")
-        if not k - 1.0 + l > 0.0:
+        if not k + l - 1.0 > 8 * np.finfo(float).eps * (1.0 + abs(k)):
             raise ValueError(f"k must be > 1 - l = {1.0 - l:.6g} (so that R0 > 0), got {k}")
         return cls(*_core.geometry_from_hlk(h, l, k, d))
 
@@ -404,13 +404,16 @@ class Wheelset(DynamicsMixin):
         computed by quadrature along the level set of the first integral,
         with the square-root end points removed by ``psi = psi_max sin u``;
         converged to 1e-14 relative.  Raises ``ValueError`` where no closed
-        orbit exists (beyond the separatrix or the singular lines).
+        orbit exists (beyond the separatrix or the singular lines), and warns
+        (``ModelDomainWarning``) where the orbit exists but a contact leaves
+        its cone flank on it.
         """
         name, code, arr = self._amplitude(dict(psi_max=psi_max, theta_max=theta_max,
                                                y_max=y_max, level=level))
         out = _core.orbit(*self._p, float(code), arr)
         check_status(out[-1], [arr], [name], {"psi_lim": self._psi_lim,
                                               "level_lim": self._level_lim})
+        warn_cone(out[-1], "orbit")
         return OrbitInfo(*(_S(o) for o in out[:-1]))
 
     def wavelength(self, *, psi_max=None, theta_max=None, y_max=None, level=None):
