@@ -167,9 +167,8 @@ def solve_contact(G, psi, theta, y0=0.0, z0=0.0, tol=1e-15, maxit=60):
     derivative at the minimiser): dF/dX = -cos(alpha) (e_r + sign h a).
     """
     a = axis(theta, psi)
-    y, z = float(y0), float(z0)
-    it = 0
-    for it in range(1, maxit + 1):
+
+    def residual(y, z):
         X = np.array([0.0, y, z])
         F = np.empty(2)
         J = np.empty((2, 2))
@@ -177,13 +176,36 @@ def solve_contact(G, psi, theta, y0=0.0, z0=0.0, tol=1e-15, maxit=60):
             xi = _closest_xi(G, a, X, sign)
             f, q, s, rho, er = _line_to_cone(G, a, X, sign, xi)
             F[i] = f - G.r
-            grad = -math.cos(G.alpha) * (er + sign * G.h * a)
-            J[i] = grad[1:]
-        step = np.linalg.solve(J, -F)
-        y += step[0]
-        z += step[1]
-        if np.max(np.abs(step)) < tol * max(1.0, G.d):
+            J[i] = (-math.cos(G.alpha) * (er + sign * G.h * a))[1:]
+        return F, J
+
+    y, z = float(y0), float(z0)
+    F, J = residual(y, z)
+    it, prev, Fmax = 0, math.inf, float(np.max(np.abs(F)))
+    for it in range(1, maxit + 1):
+        try:
+            step = np.linalg.solve(J, -F)
+        except np.linalg.LinAlgError:
+            raise RuntimeError(f"reference contact solver: singular Jacobian at {G}, "
+                               f"psi={psi}, theta={theta}") from None
+        size = float(np.max(np.abs(step)))
+        if size > 0.5 * prev and Fmax < 1e-14 * max(1.0, G.z0):
+            break                      # at the rounding floor: stop before the noisy step
+        lam = 1.0                      # damped Newton: backtrack until |F| decreases
+        while True:
+            Fn, Jn = residual(y + lam * step[0], z + lam * step[1])
+            if np.max(np.abs(Fn)) < Fmax or lam < 1e-6 or Fmax < 1e-13:
+                break
+            lam *= 0.5
+        y += lam * step[0]
+        z += lam * step[1]
+        F, J, Fmax = Fn, Jn, float(np.max(np.abs(Fn)))
+        prev = lam * size
+        if lam * size < tol * max(1.0, G.d):
             break
+    else:
+        raise RuntimeError(f"reference contact solver did not converge: {G}, psi={psi}, "
+                           f"theta={theta}, residual {Fmax}")
     # final evaluation at the converged centre
     X = np.array([0.0, y, z])
     pts, chi, nrm, rhos, xis, res = [], [], [], [], [], 0.0

@@ -69,9 +69,10 @@ GEOMS = {
 
 
 def large_psi(name, g):
-    # a good fraction of the largest closed orbit: fig5 closes below the saddle
-    # psi = 0.90725; the standard gauges close up to the singular lines
-    return 0.8 if name == "fig5" else 0.5 * g.psi_singular
+    # a good fraction of the largest physical closed orbit: beyond psi_max ~ 0.3,
+    # 0.55, 0.7, 0.75 a contact leaves its cone flank (ModelDomainWarning), and
+    # a physical-time motion ends there
+    return {"sg0.05": 0.2, "sg0.2": 0.4, "sg0.5": 0.55, "fig5": 0.7}[name]
 
 
 def amplitude(name, g, kind):
@@ -180,7 +181,7 @@ def test_klingel_limit_l_to_zero():
 
 # --------------------------------------------------------- against SciPy
 @pytest.mark.parametrize("name,psi0,theta0", [("fig5", 0.6, 0.0), ("fig5", 0.2, 0.1),
-                                              ("sg0.2", 3e-3, 0.0), ("sg0.05", 0.3, 0.01)])
+                                              ("sg0.2", 3e-3, 0.0), ("sg0.05", 0.2, 0.01)])
 def test_against_scipy_dop853(name, psi0, theta0):
     g = GEOMS[name]()
     T = 2 * math.pi / omega56(g, V) * 1.2

@@ -161,8 +161,8 @@ def test_period_psi_vs_theta_input_1e12(name, P):
 
 
 # -------------------------------------------------- orbit points
-@pytest.mark.parametrize("name,P", [("fig5", 0.3), ("fig5", 0.8), ("sg0.2", 1e-3),
-                                    ("sg0.05", 0.4)])
+@pytest.mark.parametrize("name,P", [("fig5", 0.3), ("fig5", 0.7), ("sg0.2", 1e-3),
+                                    ("sg0.05", 0.25)])
 def test_orbit_points_lie_on_trajectory(name, P):
     g = GEOMS[name]()
     orb = g.orbit(n=256, psi_max=P)

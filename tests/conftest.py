@@ -1,0 +1,51 @@
+"""Shared fixtures: random geometries and states from a fixed seed, and the
+independent reference machinery of :mod:`reference` importable as a module."""
+import os
+import sys
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, os.path.dirname(__file__))
+
+import reference as ref  # noqa: E402
+import wheelset  # noqa: E402
+
+SEED = 20150601
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(SEED)
+
+
+def on_flanks(G, psi, theta, margin=0.05):
+    """True if, by the reference solver, each contact lies on its own cone
+    (0 < chi+ < R/h, -R/h < chi- < 0, with a margin of ``margin * d``): the
+    model's domain."""
+    try:
+        c = ref.solve_contact(G, psi, theta)
+    except RuntimeError:       # no touching configuration found from rest
+        return False
+    apex = G.R / G.h
+    return (margin * G.d < c.chi[0] < apex - margin * G.d
+            and -apex + margin * G.d < c.chi[1] < -margin * G.d)
+
+
+def random_cases(n, seed=SEED, psi_max=0.3, theta_max=0.05):
+    """n (reference geometry, package geometry, psi, theta) tuples.
+
+    States whose contacts would leave their cone flanks (large pitch at small
+    conicity pushes |y| beyond d0) are outside the single-contact model and
+    are redrawn; :func:`test_geometry.test_off_flank_flagged` covers them.
+    """
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        G = ref.random_geometry(rng)
+        psi, theta = ref.random_state(rng, G, psi_max, theta_max)
+        if not on_flanks(G, psi, theta):
+            continue
+        g = wheelset.Wheelset(G.alpha, G.d0, G.R0, G.r)
+        out.append((G, g, psi, theta))
+    return out

@@ -1,0 +1,109 @@
+"""The extension wrapper: references, memory, odd inputs (in the manner of Bottleneck's suite)."""
+import gc
+import sys
+import threading
+import tracemalloc
+
+import numpy as np
+import pytest
+
+import wheelset
+from wheelset import _core
+
+G = wheelset.standard_gauge(0.2)
+
+
+def test_results_are_owned_references():
+    r = _core.simulate(G.params, (0.001, 0.0, 0.0), 0.0, 0.5, 30.0, 0.0, False, 1e-10, 1e-12,
+                       np.inf, 1000, 1e-6, None, [])
+    plain = {"a": np.empty(3)}
+    expected = sys.getrefcount(plain["a"])     # the dict's and the argument's
+    for key in ("t_steps", "y_steps", "t_ev", "y_ev", "which_ev"):
+        n = sys.getrefcount(r[key])
+        assert n == expected, (key, n)
+    assert r["t_eval"] is None
+
+
+def _growth(fn, n):
+    fn()
+    gc.collect()
+    tracemalloc.start()
+    before = tracemalloc.take_snapshot()
+    for _ in range(n):
+        fn()
+    gc.collect()
+    after = tracemalloc.take_snapshot()
+    tracemalloc.stop()
+    return sum(s.size_diff for s in after.compare_to(before, "filename"))
+
+
+def test_no_memory_growth_on_success_and_error_paths():
+    ok = lambda: G.simulate(0.001, 0.0, (0, 0.2), 30.0, t_eval=np.linspace(0, 0.2, 50),
+                            events="yaw_zero")
+
+    def bad():
+        # fails inside the C wrapper after the buffers exist: malformed event tuple
+        with pytest.raises(TypeError):
+            _core.simulate(G.params, (0.001, 0.0, 0.0), 0.0, 0.5, 30.0, 0.0, False, 1e-10,
+                           1e-12, np.inf, 1000, 1e-6, np.linspace(0, 0.5, 5), [("x",)])
+
+    def ufuncs():
+        G.contact(np.linspace(-0.1, 0.1, 100), 0.001)
+        with pytest.raises(ValueError):
+            G.position(2.0, 0.0)
+
+    for fn in (ok, bad, ufuncs):
+        assert _growth(fn, 300) < 100_000, fn
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float16, np.float64])
+def test_other_float_dtypes_are_cast_exactly(dtype):
+    psi = np.array([0.0, 0.05, -0.1, 0.2], dtype=dtype)
+    got = G.position(psi, 0.001)
+    want = G.position(psi.astype(np.float64), 0.001)
+    np.testing.assert_array_equal(got[0], want[0])
+
+
+@pytest.mark.parametrize("dtype", [np.int8, np.int64, np.uint16, bool])
+def test_integer_inputs(dtype):
+    v = np.array([30, 10], dtype=dtype) if dtype is not bool else np.array([True, True])
+    got = G.rates(0.01, 0.001, v)[2]
+    want = G.rates(0.01, 0.001, v.astype(np.float64))[2]
+    np.testing.assert_array_equal(got, want)
+
+
+def test_non_contiguous_and_broadcast_inputs():
+    base = np.linspace(-0.2, 0.2, 40).reshape(4, 10)
+    view = base[:, ::3].T                      # non-contiguous, transposed
+    got = G.rates(view, 0.001, 30.0)[1]
+    want = G.rates(np.ascontiguousarray(view), 0.001, 30.0)[1]
+    np.testing.assert_array_equal(got, want)
+    y, z = G.position(np.zeros((3, 1)), np.zeros((1, 5)))
+    assert y.shape == (3, 5)
+
+
+def test_scalars_give_scalars():
+    y, z = G.position(0.01, 0.001)
+    assert np.ndim(y) == 0 and np.ndim(z) == 0
+    assert isinstance(float(G.first_integral(0.01, 0.0)), float)
+
+
+def test_gil_is_released_during_integration():
+    """Python code runs in another thread while the C integrator works.
+
+    If the wrapper held the GIL, the main thread could not run at all while
+    the worker is inside the C loop; with it released, it runs freely.
+    """
+    done = threading.Event()
+    inside = {"n": 0}
+
+    def work():
+        G.simulate(0.002, 0.0, (0, 1500.0), 30.0, rtol=1e-13, atol=1e-16, max_steps=10_000_000)
+        done.set()
+
+    th = threading.Thread(target=work)
+    th.start()
+    while not done.is_set():
+        inside["n"] += 1
+    th.join()
+    assert inside["n"] > 10_000, inside
