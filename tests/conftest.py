@@ -6,6 +6,16 @@ import sys
 import numpy as np
 import pytest
 
+# The tests run against the installed package.  `python -m pytest` from the
+# repository root puts the root first on sys.path, where the source folder
+# wheelset/ (without its compiled _core after a plain `pip install .`) would
+# shadow the installed package; drop the root unless the source tree itself
+# is built in place (an editable install).
+_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+if not any(f.startswith("_core") for f in os.listdir(os.path.join(_ROOT, "wheelset"))
+           if f.endswith((".so", ".pyd"))):
+    sys.path[:] = [p for p in sys.path if os.path.abspath(p or os.curdir) != _ROOT]
+
 sys.path.insert(0, os.path.dirname(__file__))
 
 import reference as ref  # noqa: E402
