@@ -1,5 +1,6 @@
 """Shared fixtures: random geometries and states from a fixed seed, and the
 independent reference machinery of :mod:`reference` importable as a module."""
+import math
 import os
 import sys
 
@@ -59,3 +60,19 @@ def random_cases(n, seed=SEED, psi_max=0.3, theta_max=0.05):
         g = wheelset.Wheelset(G.alpha, G.d0, G.R0, G.r)
         out.append((G, g, psi, theta))
     return out
+
+
+#: geometries for the large-angle checks (the first is the paper's Fig. 5 set)
+LARGE_ANGLE_GEOMETRIES = [(math.atan(0.5), 0.9, 0.23, 0.2236), (0.4, 0.75, 0.46, 0.3),
+                          (0.55, 0.6, 0.35, 0.45)]
+
+
+def large_angle_states(G, seed):
+    """Endless random states up to 0.98 of the singular yaw (|h tan psi| < 0.95)
+    and |theta| up to 0.3 that keep both contacts on their flanks."""
+    rng = np.random.default_rng(seed)
+    while True:
+        psi = rng.uniform(-0.98, 0.98) * math.atan(1 / G.h)
+        theta = rng.uniform(-0.3, 0.3)
+        if abs(G.h * math.tan(psi)) < 0.95 and on_flanks(G, psi, theta):
+            yield psi, theta

@@ -84,6 +84,24 @@ def geom(alpha, d0, R0, r, R=None):
     return Geom(float(alpha), float(d0), float(R0), float(r), float(R))
 
 
+def derived(g):
+    """``h, d, R, k, l`` of a package geometry, recomputed here from its
+    independent parameters (Fig. 3 caption corrected, eq. (27))."""
+    G = geom(*g.params)
+    return G.h, G.d, G.R, G.k, G.l
+
+
+def corrected_rates(g, psi, theta, v):
+    """``(dpsi, dtheta, dphi)/dt`` written out from the paper's (43)-(46), with
+    the erratum and our correction of (45); the no-slip tests prove them."""
+    h, d, R, k, l = derived(g)
+    cp, sp = np.cos(psi), np.sin(psi)
+    C = (np.cos(theta) * cp - l) / cp ** 2
+    q2 = 1.0 - h ** 2 * np.tan(psi) ** 2
+    B = (v * h / d) * (np.sqrt(q2) / cp) / (C * (k - C) * h ** 2 + np.sin(theta) ** 2 * q2)
+    return -np.sin(theta) * B, h ** 2 * sp * (k - C) * B / (cp ** 2 - h ** 2 * sp ** 2), C * B
+
+
 def random_geometry(rng):
     """A random geometry in the ranges of the brief."""
     return geom(rng.uniform(0.01, 0.6), rng.uniform(0.5, 1.0), rng.uniform(0.3, 0.6),

@@ -16,6 +16,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import wheelset
+import reference as ref
 
 V = 1.0
 RTOL = 5e-14   # 1e-13 gives a drift of 1.1e-11 on the large fig5 orbit over 100 periods
@@ -23,25 +24,8 @@ ATOL = 1e-18   # the first integral is O(amplitude^2): absolute errors must be t
 
 
 # --------------------------------------------------------------- references
-def derived(g):
-    """h, d, R, k, l from the independent parameters (Fig. 3 caption corrected, (27))."""
-    a, d0, R0, r = g.alpha, g.d0, g.R0, g.r
-    h = math.tan(a)
-    d = d0 + r * math.sin(a)
-    R = R0 + d0 * h
-    return h, d, R, R / (d * h), r * math.sin(a) / d
-
-
-def my_rates(g, psi, th, v):
-    """Corrected (43)-(46): (dpsi, dtheta, dphi)/dt, written out from the formulas."""
-    h, d, R, k, l = derived(g)
-    cp, sp = np.cos(psi), np.sin(psi)
-    C = (np.cos(th) * cp - l) / cp ** 2
-    q2 = 1.0 - h ** 2 * np.tan(psi) ** 2
-    B = (v * h / d) * (np.sqrt(q2) / cp) / (C * (k - C) * h ** 2 + np.sin(th) ** 2 * q2)
-    dpsi = -np.sin(th) * B
-    dth = h ** 2 * sp * (k - C) * B / (cp ** 2 - h ** 2 * sp ** 2)
-    return dpsi, dth, C * B
+derived = ref.derived
+my_rates = ref.corrected_rates
 
 
 def scipy_traj(g, y0, t_span, v, t_eval, rtol=1e-12, atol=1e-16):

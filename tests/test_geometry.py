@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import reference as ref
+from conftest import LARGE_ANGLE_GEOMETRIES, large_angle_states
 import wheelset
 from conftest import random_cases
 
@@ -232,22 +233,14 @@ def test_off_flank_flagged():
         assert np.all(c.status == 1), (G, psi, theta, rc.chi, c.status)
 
 
-@pytest.mark.parametrize("params", [(math.atan(0.5), 0.9, 0.23, 0.2236), (0.4, 0.75, 0.46, 0.3),
-                                    (0.55, 0.6, 0.35, 0.45)])
+@pytest.mark.parametrize("params", LARGE_ANGLE_GEOMETRIES)
 def test_large_angles(params):
     """Up to 0.98 of the singular yaw and |theta| up to 0.3 (where the contacts stay on
     their flanks): contact points and position still agree to 1e-12 m."""
-    from conftest import on_flanks
     G = ref.geom(*params)
     g = wheelset.Wheelset(*params)
-    rng = np.random.default_rng(17)
-    worst, n = 0.0, 0
-    while n < 40:
-        psi = rng.uniform(-0.98, 0.98) * math.atan(1 / G.h)
-        theta = rng.uniform(-0.3, 0.3)
-        if abs(G.h * math.tan(psi)) >= 0.95 or not on_flanks(G, psi, theta):
-            continue
-        n += 1
+    worst = 0.0
+    for n, (psi, theta) in zip(range(40), large_angle_states(G, 17)):
         rc = ref.solve_contact(G, psi, theta)
         c = g.contact(psi, theta)
         err = max(np.max(np.abs(c.points - rc.points)), abs(c.y - rc.y), abs(c.z - rc.z))

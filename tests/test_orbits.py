@@ -15,26 +15,16 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
 import wheelset
+import reference as ref
 
 V = 1.0
 
 
-def derived(g):
-    a, d0, R0, r = g.alpha, g.d0, g.R0, g.r
-    h = math.tan(a)
-    d = d0 + r * math.sin(a)
-    R = R0 + d0 * h
-    return h, d, R, R / (d * h), r * math.sin(a) / d
+derived = ref.derived
 
 
 def my_rates(g, psi, th, v):
-    """Corrected (43)-(45) from the formulas: (dpsi/dt, dtheta/dt)."""
-    h, d, R, k, l = derived(g)
-    cp, sp = math.cos(psi), math.sin(psi)
-    C = (math.cos(th) * cp - l) / cp ** 2
-    q2 = 1.0 - h ** 2 * math.tan(psi) ** 2
-    B = (v * h / d) * (math.sqrt(q2) / cp) / (C * (k - C) * h ** 2 + math.sin(th) ** 2 * q2)
-    return -math.sin(th) * B, h ** 2 * sp * (k - C) * B / (cp ** 2 - h ** 2 * sp ** 2)
+    return ref.corrected_rates(g, psi, th, v)[:2]
 
 
 def ode_period(g, psi_max, v=V):

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import reference as ref
+from conftest import LARGE_ANGLE_GEOMETRIES, large_angle_states
 import wheelset
 from conftest import random_cases
 
@@ -136,20 +137,15 @@ def test_physical_field_is_rates(cases):
     assert fp[0] == r[0] and fp[1] == r[1]
 
 
-@pytest.mark.parametrize("params", [(math.atan(0.5), 0.9, 0.23, 0.2236), (0.4, 0.75, 0.46, 0.3),
-                                    (0.55, 0.6, 0.35, 0.45)])
+@pytest.mark.parametrize("params", LARGE_ANGLE_GEOMETRIES)
 def test_no_slip_large_angles(params):
     """Up to 0.98 of the singular yaw and |theta| up to 0.3."""
-    from conftest import on_flanks
     G = ref.geom(*params)
     g = wheelset.Wheelset(*params)
-    rng = np.random.default_rng(23)
     worst, n = 0.0, 0
-    while n < 25:
-        psi = rng.uniform(-0.98, 0.98) * math.atan(1 / G.h)
-        theta = rng.uniform(-0.3, 0.3)
-        if abs(G.h * math.tan(psi)) >= 0.95 or not on_flanks(G, psi, theta):
-            continue
+    for psi, theta in large_angle_states(G, 23):
+        if n == 25:
+            break
         try:
             rates = g.rates(psi, theta, 1.0)
         except ValueError as exc:          # B singular (fig5 beyond its saddles)
