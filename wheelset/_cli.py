@@ -1,0 +1,320 @@
+"""Command line: ``python -m wheelset {report,reference,compare} ...``.
+
+``main(argv)`` returns the exit code: 0 success, 1 a comparison tolerance
+failed, 2 bad input (a one-line message on stderr, no traceback, nothing
+half-written).
+"""
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+__all__ = ["main"]
+
+DEFAULT_SPEED = 30.0
+
+
+class UsageError(Exception):
+    """Bad input: reported as one line on stderr with exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):   # one line instead of usage + message, exit code 2
+        raise UsageError(f"{self.prog}: error: {message}")
+
+
+def _positive(name):
+    def conv(s):
+        try:
+            x = float(s)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {s!r}") from None
+        if not (math.isfinite(x) and x > 0):
+            raise argparse.ArgumentTypeError(f"{name} must be a finite number > 0, got {s}")
+        return x
+    return conv
+
+
+def _real(name):
+    def conv(s):
+        try:
+            x = float(s)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {s!r}") from None
+        if not math.isfinite(x):
+            raise argparse.ArgumentTypeError(f"{name} must be finite, got {s}")
+        return x
+    return conv
+
+
+def _geometry_options(p, many=False):
+    grp = p.add_argument_group("geometry (default: standard gauge R0=0.46 m, d0=0.75 m, r=0.3 m)")
+    ex = grp.add_mutually_exclusive_group()
+    nargs = "+" if many else None
+    ex.add_argument("--conicity", "-c", type=_positive("--conicity"), nargs=nargs, metavar="H",
+                    help="conicity h = tan(alpha)" + (" (one or more)" if many else ""))
+    ex.add_argument("--alpha", type=_positive("--alpha"), nargs=nargs, metavar="RAD",
+                    help="half cone angle alpha [rad]")
+    ex.add_argument("--alpha-deg", type=_positive("--alpha-deg"), nargs=nargs, metavar="DEG",
+                    help="half cone angle alpha [deg]")
+    grp.add_argument("--d0", type=_positive("--d0"), default=None, help="semi-gauge d0 [m] (0.75)")
+    grp.add_argument("--R0", type=_positive("--R0"), default=None,
+                     help="nominal rolling radius R0 [m] (0.46)")
+    grp.add_argument("--r", type=_positive("--r"), default=None, help="rail radius r [m] (0.3)")
+
+
+def _geometries(args):
+    """The list of Wheelset objects the options describe, or None if none was given."""
+    from . import Wheelset
+    d0 = 0.75 if args.d0 is None else args.d0
+    R0 = 0.46 if args.R0 is None else args.R0
+    r = 0.3 if args.r is None else args.r
+    if args.conicity is not None:
+        vals = np.atleast_1d(args.conicity)
+        alphas, what = [math.atan(h) for h in vals], [f"--conicity {h:g}" for h in vals]
+    elif args.alpha is not None:
+        vals = np.atleast_1d(args.alpha)
+        alphas, what = list(vals), [f"--alpha {a:g}" for a in vals]
+    elif args.alpha_deg is not None:
+        vals = np.atleast_1d(args.alpha_deg)
+        alphas, what = [math.radians(a) for a in vals], [f"--alpha-deg {a:g}" for a in vals]
+    elif args.d0 is None and args.R0 is None and args.r is None:
+        return None
+    else:
+        from . import DEFAULT_CONICITIES
+        alphas = [math.atan(h) for h in DEFAULT_CONICITIES]
+        what = [f"conicity {h:g}" for h in DEFAULT_CONICITIES]
+    out = []
+    for a, w in zip(alphas, what):
+        try:
+            out.append(Wheelset(float(a), d0, R0, r))
+        except (ValueError, TypeError) as exc:
+            raise UsageError(f"geometry outside the model's domain ({w}, d0={d0:g}, R0={R0:g}, "
+                             f"r={r:g}): {exc}") from None
+    return out
+
+
+def _build_parser():
+    p = _Parser(prog="python -m wheelset",
+                description="Exact kinematic oscillation of a conical railway wheelset "
+                            "(Antali, Stepan & Hogan 2015): report, reference trajectories, "
+                            "and checks of multibody (MBS) results.")
+    sub = p.add_subparsers(dest="command", metavar="{report,reference,compare}",
+                           parser_class=_Parser)
+
+    rp = sub.add_parser("report", help="write report.md with figures (Klingel vs exact, phase "
+                                       "portrait, amplitude dependence, corrections)")
+    rp.add_argument("--out", "-o", default="wheelset-report", help="output directory "
+                    "(default ./wheelset-report; replaced only once the new report is complete)")
+    rp.add_argument("--speed", "-v", type=_positive("--speed"), default=DEFAULT_SPEED,
+                    help="speed for the frequencies [m/s] (default 30)")
+    rp.add_argument("--html", action="store_true", help="also write a self-contained report.html")
+    rp.add_argument("--quiet", "-q", action="store_true", help="no progress messages")
+    _geometry_options(rp, many=True)
+
+    fp = sub.add_parser("reference", help="write an exact reference trajectory (.csv, .npz, .json)")
+    fp.add_argument("--out", "-o", required=True, help="output file: .csv, .npz or .json")
+    fp.add_argument("--speed", "-v", type=_positive("--speed"), default=DEFAULT_SPEED,
+                    help="forward speed [m/s] (default 30)")
+    fp.add_argument("--psi0", type=_real("--psi0"), default=None, help="initial yaw [rad]")
+    fp.add_argument("--theta0", type=_real("--theta0"), default=None, help="initial pitch [rad]")
+    fp.add_argument("--y0", type=_real("--y0"), default=None,
+                    help="initial lateral position [m] (sets theta0 from psi0 and y0)")
+    fp.add_argument("--y-max", type=_positive("--y-max"), default=3e-3,
+                    help="if no initial state is given: start at the lateral extremum of the "
+                         "orbit with this amplitude [m] (default 0.003)")
+    dur = fp.add_mutually_exclusive_group()
+    dur.add_argument("--periods", type=_positive("--periods"), default=None,
+                     help="length in periods (default 10)")
+    dur.add_argument("--duration", type=_positive("--duration"), default=None,
+                     help="length in seconds")
+    fp.add_argument("--samples", type=int, default=None,
+                    help="number of samples (default 200 per period)")
+    fp.add_argument("--rtol", type=_positive("--rtol"), default=1e-11, help="integrator rtol")
+    _geometry_options(fp)
+
+    cp = sub.add_parser("compare", help="compare a time history from another code with the "
+                                        "exact solution; exit 1 if a tolerance fails")
+    cp.add_argument("file", help="CSV (header t,y,psi[,x,theta]; '# units:' line or y[mm] "
+                                 "style names), .npz or .json")
+    cp.add_argument("--speed", "-v", type=_positive("--speed"), default=None,
+                    help="forward speed [m/s] (needed if the file has no x column)")
+    cp.add_argument("--tol-wavelength", type=_positive("--tol-wavelength"), default=None,
+                    help="relative wavelength tolerance per cycle (default 0.01)")
+    cp.add_argument("--tol-growth", type=_positive("--tol-growth"), default=None,
+                    help="amplitude growth/decay per cycle (default 0.002)")
+    cp.add_argument("--tol-phase", type=_positive("--tol-phase"), default=None,
+                    help="phase drift over the record [deg] (default 10)")
+    cp.add_argument("--tol-amplitude", type=_positive("--tol-amplitude"), default=None,
+                    help="relative error of yaw/lateral amplitude ratio (default 0.02)")
+    cp.add_argument("--skip-cycles", default="auto",
+                    help="cycles to skip at the start (start transient): a number or 'auto'")
+    cp.add_argument("--units", default=None,
+                    help="units of the columns, e.g. 'y=mm,psi=deg' (overrides the file)")
+    cp.add_argument("--plot", default=None, help="write a PNG of the per-cycle results")
+    cp.add_argument("--json", dest="json_out", default=None,
+                    help="write the result as JSON to this file")
+    _geometry_options(cp)
+    return p
+
+
+def _atomic_write(path, write):
+    """Write via a temporary file in the same folder, then os.replace (nothing half-written)."""
+    path = os.path.abspath(path)
+    folder = os.path.dirname(path)
+    if os.path.isdir(path):
+        raise UsageError(f"cannot write {path}: it is a directory")
+    if not os.path.isdir(folder):
+        raise UsageError(f"cannot write {path}: the directory {folder} does not exist")
+    base, ext = os.path.splitext(os.path.basename(path))
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{base}.tmp-", suffix=ext, dir=folder)
+    except OSError as exc:
+        raise UsageError(f"cannot write {path}: {exc.strerror}") from None
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except OSError as exc:
+        raise UsageError(f"cannot write {path}: {exc.strerror or exc}") from None
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+# ------------------------------------------------------------------- report
+def _cmd_report(args):
+    from . import report
+    geoms = _geometries(args)
+    progress = None if args.quiet else report._default_progress
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise UsageError("the report needs matplotlib: pip install 'wheelset[plot]'") from None
+    out = os.path.abspath(args.out)
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise UsageError(f"--out {out} exists and is not a directory")
+    parent = os.path.dirname(out)
+    if not os.path.isdir(parent):
+        raise UsageError(f"--out {out}: the parent directory {parent} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise UsageError(f"--out {out}: the directory {parent} is not writable")
+    try:
+        path = report.build_report(out, geoms, args.speed, html_report=args.html,
+                                   progress=progress)
+    except OSError as exc:
+        raise UsageError(f"cannot write the report to {out}: {exc.strerror or exc}") from None
+    except ValueError as exc:
+        raise UsageError(f"cannot compute the report for this geometry: {exc}") from None
+    print(path)
+    return 0
+
+
+# ---------------------------------------------------------------- reference
+def _cmd_reference(args):
+    from . import mbs as cmp
+    geoms = _geometries(args)
+    g = geoms[0] if geoms else None
+    if g is None:
+        from . import standard_gauge
+        g = standard_gauge(0.2)
+    ext = os.path.splitext(args.out)[1].lower()
+    if ext not in (".csv", ".npz", ".json"):
+        raise UsageError(f"--out {args.out}: the extension must be .csv, .npz or .json")
+    if args.samples is not None and args.samples < 10:
+        raise UsageError(f"--samples must be >= 10, got {args.samples}")
+    try:
+        data, meta = cmp.reference_trajectory(
+            g, v=args.speed, psi0=args.psi0, theta0=args.theta0, y0=args.y0, y_max=args.y_max,
+            periods=args.periods, duration=args.duration, samples=args.samples, rtol=args.rtol)
+    except ValueError as exc:
+        raise UsageError(f"cannot compute the reference trajectory: {exc}") from None
+    _atomic_write(args.out, lambda tmp: cmp.write_table(tmp, data, meta, fmt=ext[1:]))
+    print(os.path.abspath(args.out))
+    return 0
+
+
+# ------------------------------------------------------------------ compare
+def _cmd_compare(args):
+    from . import mbs as cmp
+    geoms = _geometries(args)
+    try:
+        table = cmp.read_table(args.file, units=args.units)
+    except (OSError, ValueError) as exc:
+        raise UsageError(f"cannot read {args.file}: {exc}") from None
+    if geoms is None:
+        g = cmp.geometry_from_metadata(table.metadata)
+        if g is None:
+            raise UsageError("no geometry: give --conicity (or --alpha) and --d0, --R0, --r "
+                             "(the file has no wheelset geometry metadata)")
+    else:
+        g = geoms[0]
+    skip = args.skip_cycles
+    if skip != "auto":
+        try:
+            skip = int(skip)
+            if skip < 0:
+                raise ValueError
+        except ValueError:
+            raise UsageError(f"--skip-cycles must be 'auto' or an integer >= 0, got {skip!r}") \
+                from None
+    tol = {k: getattr(args, f"tol_{k}") for k in ("wavelength", "growth", "phase", "amplitude")}
+    tol = {k: v for k, v in tol.items() if v is not None}
+    try:
+        res = cmp.compare(table, g, v=args.speed, skip_cycles=skip, **{f"tol_{k}": v
+                                                                        for k, v in tol.items()})
+    except ValueError as exc:
+        raise UsageError(f"cannot compare {args.file}: {exc}") from None
+    if args.json_out:
+        _atomic_write(args.json_out, lambda tmp: _dump_json(tmp, res.to_dict()))
+    if args.plot:
+        try:
+            import matplotlib
+        except ImportError:
+            raise UsageError("--plot needs matplotlib: pip install 'wheelset[plot]'") from None
+        matplotlib.use("Agg", force=True)
+        import matplotlib.pyplot as plt
+        from . import plot
+
+        def save(tmp):
+            axes = plot.plot_comparison(res)
+            axes[0].figure.savefig(tmp, dpi=110, format="png")
+            plt.close(axes[0].figure)
+        _atomic_write(args.plot, save)
+    print(res.summary())
+    return 0 if res.passed else 1
+
+
+def _dump_json(path, obj):
+    with open(path, "w", encoding="utf-8") as f:
+        json.dump(obj, f, indent=1)
+
+
+def main(argv=None):
+    """Run the command line; return the exit code (0 ok, 1 tolerance failed, 2 bad input)."""
+    parser = _build_parser()
+    args = None
+    try:
+        try:
+            args = parser.parse_args(argv)
+        except SystemExit as exc:   # --help
+            return int(exc.code or 0)
+        if args.command is None:
+            parser.print_help(sys.stderr)
+            return 2
+        return {"report": _cmd_report, "reference": _cmd_reference,
+                "compare": _cmd_compare}[args.command](args)
+    except UsageError as exc:
+        msg = str(exc).replace("\n", " ")
+        if not msg.startswith("python -m wheelset"):
+            cmd = getattr(args, "command", None)
+            msg = f"python -m wheelset{' ' + cmd if cmd else ''}: error: {msg}"
+        print(msg, file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("python -m wheelset: interrupted", file=sys.stderr)
+        return 130
