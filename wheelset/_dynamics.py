@@ -396,7 +396,7 @@ class DynamicsMixin:
         elif time == "physical":
             if v is None:
                 raise TypeError("vector_field(time='physical') needs the speed v")
-            f0, f1, _, st = _core.rates(*self._p, P, Q, real_scalar(v, "v"))
+            f0, f1, _, st = _core.rates(*self._p, P, Q, as_float_array(v, "v"))
         else:
             raise ValueError(f"time must be 'pseudo' or 'physical', got {time!r}")
         return f0, f1

@@ -239,6 +239,13 @@ class Wheelset(DynamicsMixin):
     l = property(lambda s: s._l, doc="r sin(alpha) / d, eq. (27) [1].")
     psi_singular = property(lambda s: s._psi_singular,
                             doc="The singular lines |psi| = atan(1/h) [rad].")
+    psi_max_closed = property(lambda s: s._psi_lim,
+                              doc="Closed orbits exist for psi_max below this: the saddles "
+                                  "if there are any, else the singular lines [rad].  "
+                                  "(Orbits near it may leave the cone flanks: "
+                                  "ModelDomainWarning.)")
+    level_max_closed = property(lambda s: s._level_lim,
+                                doc="Closed orbits exist for first-integral levels below this [1].")
 
     def __repr__(self):
         return (f"Wheelset(alpha={self.alpha!r}, d0={self.d0!r}, R0={self.R0!r}, r={self.r!r})"
@@ -481,6 +488,7 @@ class Wheelset(DynamicsMixin):
         psi_s = fp.saddles[1, 0]
         u = np.linspace(0.0, 2.0 * math.pi, n + 1)
         psi, theta, st = _core.orbit_point(*self._p, psi_s, u)
+        check_status(st, [u], ["u"])
         return psi, theta
 
     def nonlinearity(self, amplitude="y_max"):
