@@ -351,19 +351,9 @@ def compare(g, result, skip=0):
         speed_change=float(result["vx"][-1] / result["vx"][0] - 1) if "vx" in result else float("nan"))
 
 
-def _try_wheelset_compare(path, g):
-    try:
-        import wheelset.compare as wc   # being written by another engineer
-    except ImportError:
-        return None
-    for name in ("compare_csv", "compare", "main"):
-        fn = getattr(wc, name, None)
-        if callable(fn):
-            try:
-                return name, (fn(path, g) if name != "main" else fn([str(path)]))
-            except Exception as exc:   # its API is not settled; report, don't fail
-                return name, f"wheelset.compare.{name} failed: {exc!r}"
-    return None
+def check_with_compare(path, g, **tolerances):
+    """Judge the MuJoCo run with :func:`wheelset.compare` (the MBS-check kit)."""
+    return wheelset.compare(path, g, **tolerances)
 
 
 # ---------------------------------------------------------------------- main
@@ -398,9 +388,7 @@ def main(argv=None):
           + f"  (geometric mean {c['mean_growth']:.4f})")
     print(f"contact-loss fraction (samples with < 2 contacts): {c['contact_loss_fraction']:.4f}; "
           f"largest lift-off gap {1e6 * c['max_gap']:.2f} um; max |y| = {1e3 * c['max_abs_y']:.3f} mm; forward speed change {100 * c['speed_change']:+.3f} %")
-    r = _try_wheelset_compare(a.csv, g)
-    if r is not None:
-        print(f"wheelset.compare.{r[0]}: {r[1]}")
+    print(check_with_compare(a.csv, g).summary())
     return c
 
 
