@@ -164,11 +164,12 @@ def test_reference_output_is_directory(tmp_path, capsys):
     one_line_error(err, "directory")
 
 
-def test_help_and_module_entry_point(capsys):
+def test_help_and_module_entry_point(capsys, tmp_path):
     assert _cli.main(["--help"]) == 0
     assert "report" in capsys.readouterr().out
+    # run away from the source tree, so that the installed package is the one imported
     r = subprocess.run([sys.executable, "-m", "wheelset", "reference", "--out", "/nonexistent/x.csv"],
-                       capture_output=True, text=True, timeout=60)
+                       capture_output=True, text=True, timeout=60, cwd=tmp_path)
     assert r.returncode == 2
     assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
 
@@ -179,7 +180,7 @@ def test_import_without_matplotlib(tmp_path):
             "rc = wheelset._cli.main(['report', '--out', sys.argv[1], '--quiet'])\n"
             "sys.exit(10 + rc)\n")
     r = subprocess.run([sys.executable, "-c", code, str(tmp_path / "rep")], capture_output=True,
-                       text=True, timeout=60)
+                       text=True, timeout=60, cwd=tmp_path)
     assert r.returncode == 12, r.stderr
     assert "matplotlib" in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert os.listdir(tmp_path) == []
