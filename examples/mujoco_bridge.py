@@ -37,15 +37,7 @@ DEFAULT_INERTIA = (700.0, 120.0, 700.0)   # body x (along track), y (axle), z (v
 
 
 # ----------------------------------------------------------------- rotations
-def rotation_matrix(psi, theta, phi):
-    """``R = Rx(theta) Rz(psi) Ry(phi)`` (eq. (11)), body -> track frame."""
-    ct, st = math.cos(theta), math.sin(theta)
-    cp, sp = math.cos(psi), math.sin(psi)
-    cf, sf = math.cos(phi), math.sin(phi)
-    Rx = np.array([[1, 0, 0], [0, ct, -st], [0, st, ct]])
-    Rz = np.array([[cp, -sp, 0], [sp, cp, 0], [0, 0, 1]])
-    Ry = np.array([[cf, 0, sf], [0, 1, 0], [-sf, 0, cf]])
-    return Rx @ Rz @ Ry
+rotation_matrix = wheelset.rotation_matrix   # R = Rx(theta) Rz(psi) Ry(phi), eq. (11)
 
 
 def pose_angles(M):

@@ -248,3 +248,12 @@ def test_large_angles(params):
         assert err < TOL, (params, psi, theta, c.points, rc.points)
         assert np.all(c.status == 0)
     print(f"\nlarge angles {params}: worst error {worst:.3e} m")
+
+
+def test_rotation_matrix_is_eq_11():
+    rng = np.random.default_rng(5)
+    psi, theta, phi = rng.uniform(-1, 1, (3, 20))
+    got = wheelset.rotation_matrix(psi, theta, phi)
+    assert got.shape == (20, 3, 3)
+    for i in range(20):
+        np.testing.assert_allclose(got[i], ref.rotation(theta[i], psi[i], phi[i]), atol=1e-15)

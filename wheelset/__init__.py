@@ -15,12 +15,13 @@ import math
 from ._dynamics import EVENTS, PhasePortrait, Trajectory
 from ._errors import ModelDomainWarning
 from .mbs import ComparisonResult, compare
-from ._model import Contact, FixedPoints, Linearisation, Orbit, OrbitInfo, Wheelset
+from ._model import (Contact, FixedPoints, Linearisation, Orbit, OrbitInfo, Wheelset,
+                     rotation_matrix)
 
 __version__ = "0.1.0"
 
 __all__ = ["Wheelset", "Contact", "Linearisation", "FixedPoints", "OrbitInfo", "Orbit",
-           "Trajectory", "PhasePortrait", "EVENTS", "ModelDomainWarning", "compare", "ComparisonResult", "standard_gauge", "fig5", "DEFAULT_CONICITIES", "__version__"]
+           "Trajectory", "PhasePortrait", "EVENTS", "ModelDomainWarning", "compare", "ComparisonResult", "rotation_matrix", "standard_gauge", "fig5", "DEFAULT_CONICITIES", "__version__"]
 
 #: conicities of the built-in report table
 DEFAULT_CONICITIES = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5)

@@ -13,7 +13,8 @@ from . import _core
 from ._dynamics import DynamicsMixin
 from ._errors import as_float_array, check_status, real_scalar, scalar_or_array, warn_cone
 
-__all__ = ["Wheelset", "Contact", "Linearisation", "FixedPoints", "OrbitInfo", "Orbit"]
+__all__ = ["Wheelset", "Contact", "Linearisation", "FixedPoints", "OrbitInfo", "Orbit",
+           "rotation_matrix"]
 
 _S = scalar_or_array
 
@@ -142,6 +143,25 @@ class Orbit:
         return (f"Orbit(n={self.psi.shape[-1]}, psi_max={_fmt(i.psi_max)}, "
                 f"theta_max={_fmt(i.theta_max)}, y_max={_fmt(i.y_max)}, "
                 f"wavelength={_fmt(i.wavelength)})")
+
+
+def rotation_matrix(psi, theta, phi=0.0):
+    """The wheelset's rotation ``R = Rx(theta) Rz(psi) Ry(phi)`` of eq. (11).
+
+    Body frame to track frame; broadcasts over its inputs and returns shape
+    ``(..., 3, 3)``.  Use it to place a wheelset in another code from the pose
+    that :meth:`Wheelset.simulate` returns.
+    """
+    psi, theta, phi = np.broadcast_arrays(as_float_array(psi, "psi"),
+                                          as_float_array(theta, "theta"),
+                                          as_float_array(phi, "phi"))
+    one, zero = np.ones_like(psi), np.zeros_like(psi)
+    ct, st, cp, sp, cf, sf = (np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi),
+                              np.cos(phi), np.sin(phi))
+    Rx = np.stack([one, zero, zero, zero, ct, -st, zero, st, ct], -1).reshape(psi.shape + (3, 3))
+    Rz = np.stack([cp, -sp, zero, sp, cp, zero, zero, zero, one], -1).reshape(psi.shape + (3, 3))
+    Ry = np.stack([cf, zero, sf, zero, one, zero, -sf, zero, cf], -1).reshape(psi.shape + (3, 3))
+    return Rx @ Rz @ Ry
 
 
 _AMP_KINDS = (("psi_max", _core.WS_AMP_PSI), ("theta_max", _core.WS_AMP_THETA),

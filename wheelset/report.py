@@ -18,6 +18,8 @@ import time
 
 import numpy as np
 
+from ._model import rotation_matrix
+
 __all__ = ["build_report", "klingel_table", "corrections", "contact_slip", "FIGURES"]
 
 #: figure files of the report, in order
@@ -47,17 +49,6 @@ def klingel_table(geometries, v):
     return rows
 
 
-def _rot(psi, theta, phi):
-    """R = Rx(theta) Rz(psi) Ry(phi), eq. (11)."""
-    cx, sx = math.cos(theta), math.sin(theta)
-    cz, sz = math.cos(psi), math.sin(psi)
-    cy, sy = math.cos(phi), math.sin(phi)
-    Rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
-    Rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
-    Ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
-    return Rx @ Rz @ Ry
-
-
 def contact_slip(g, psi, theta, v, rates=None, phi=0.0, eps=1e-6):
     """Slip speed [m/s] of the wheel's material point at each contact, from first principles.
 
@@ -79,7 +70,7 @@ def contact_slip(g, psi, theta, v, rates=None, phi=0.0, eps=1e-6):
         def point(s):
             p, q = psi + s * dpsi, theta + s * dth
             y, z = g.position(p, q)
-            return np.array([s * v, y, z]) + _rot(p, q, phi + s * dphi) @ kap
+            return np.array([s * v, y, z]) + rotation_matrix(p, q, phi + s * dphi) @ kap
         out.append(float(np.linalg.norm((point(eps) - point(-eps)) / (2 * eps))))
     return tuple(out)
 
