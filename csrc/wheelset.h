@@ -68,7 +68,7 @@ typedef struct {
 int ws_position(const ws_geometry *g, double psi, double theta, double *y, double *z);
 int ws_position_rate(const ws_geometry *g, double psi, double theta, double v,
                      double *ydot, double *zdot);
-int ws_flank_margin(const ws_geometry *g, double psi, double theta, double *m);
+int ws_domain(const ws_geometry *g, double psi, double theta, double m[3]);
 int ws_contact_eval(const ws_geometry *g, double psi, double theta, double phi,
                     double x, ws_contact *c);
 

@@ -12,6 +12,7 @@
  */
 #include <math.h>
 #include "wheelset.h"
+#include "ws_internal.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -35,7 +36,7 @@ static int trig(const ws_geometry *g, double psi, double theta, ws_trig *w)
     w->q = sqrt((1.0 - ht) * (1.0 + ht));
     /* cos^2 psi (1 - h^2 tan^2 psi), written so it keeps its digits near 0 */
     w->s2 = (w->cp - g->h * w->sp) * (w->cp + g->h * w->sp);
-    w->C = (w->ct * w->cp - g->l) / (w->cp * w->cp);
+    w->C = ws__C(g, w->cp, w->ct);
     return WS_OK;
 }
 
@@ -43,8 +44,7 @@ static int trig(const ws_geometry *g, double psi, double theta, ws_trig *w)
    factor sqrt(1 - h^2 tan^2 psi) / cos psi.  [1/m] */
 static int b_unit(const ws_geometry *g, const ws_trig *w, double *b)
 {
-    double h2 = g->h * g->h;
-    double den = w->C * (g->k - w->C) * h2 + w->st * w->st * w->q * w->q;
+    double den = ws__bden(g, w->C, w->st, w->q * w->q);
     /* Beyond den = 0 the contact conditions have no solution with rolling
        (B changes sign through infinity): the model ends there. */
     if (!(den > 0.0)) return WS_ESINGULAR;
@@ -121,7 +121,7 @@ int ws_pseudo_rates(const ws_geometry *g, double psi, double theta, double v, do
     int st = trig(g, psi, theta, &w);
     if (st) return st;
     if (!isfinite(v) || v == 0.0) return WS_EPARAM;
-    den = w.C * (g->k - w.C) * g->h * g->h + w.st * w.st * w.q * w.q;
+    den = ws__bden(g, w.C, w.st, w.q * w.q);
     f[0] = -w.st;
     f[1] = theta_pseudo(g, &w);
     f[2] = w.C;

@@ -10,6 +10,7 @@
 #include <math.h>
 #include <float.h>
 #include "wheelset.h"
+#include "ws_internal.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -167,33 +168,43 @@ static void rot(double cp, double sp, double ct, double st, const double v[3], d
 /* Axial wheel coordinates chi+, chi- of the contacts, from (29) in the form
    chi+ - chi- + 2 r sin(alpha) = 2 (d cos theta - h R' sin psi tan psi) / (cos psi q^2),
    R' = R + r sqrt(1 + h^2), and (30). */
-static void axial(const ws_geometry *g, double psi, double theta, double q, double chi[2])
+static void axial(const ws_geometry *g, double cp, double sp, double ct, double st, double q,
+                  double chi[2])
 {
     double h = g->h, Rp = g->R + g->r * sqrt(1.0 + h * h);
-    double diff = 2.0 * (g->d * cos(theta) - h * Rp * sin(psi) * tan(psi)) / (cos(psi) * q * q)
+    double diff = 2.0 * (g->d * ct - h * Rp * sp * (sp / cp)) / (cp * q * q)
                   - 2.0 * g->r * sin(g->alpha);
-    double sum = -2.0 * g->d * sin(theta) / (h * q);
+    double sum = -2.0 * g->d * st / (h * q);
     chi[0] = 0.5 * (sum + diff);
     chi[1] = 0.5 * (sum - diff);
 }
 
 /*
- * ws_flank_margin - how far both contacts are from the edges of their cone
- * flanks: min(rho+/R0, rho-/R0, chi+/d0, -chi-/d0), 1 in steady rolling.
- * Where it reaches 0 a contact arrives at a cone apex (rolling radius 0)
- * or at the central ridge chi = 0, and the single-contact model ends.
+ * ws_domain - how far a state is from the three ends of the model, from one
+ * evaluation of its trigonometry (the integrator checks them every step).
+ * Returned: m[0] = q^2 = 1 - h^2 tan^2 psi: 0 on the singular lines;
+ *          m[1] = the denominator of B in (43) over its value at rest: 0
+ *                 where B is singular;
+ *          m[2] = min(rho+/R0, rho-/R0, chi+/d0, -chi-/d0), the flank
+ *                 margin: 0 where a contact reaches a cone apex (rolling
+ *                 radius 0) or the central ridge chi = 0.
+ *          All three are 1 in steady rolling.
  * Status:  WS_OK, WS_EDOMAIN, WS_ENONFINITE.
  */
-int ws_flank_margin(const ws_geometry *g, double psi, double theta, double *m)
+int ws_domain(const ws_geometry *g, double psi, double theta, double m[3])
 {
-    double q, chi[2], r0, r1;
-    int st = qfactor(g, psi, &q);
-    if (st) return st;
+    double q, chi[2], cp, sp, ct, st, r0, r1, den0;
+    int s = qfactor(g, psi, &q);
+    if (s) return s;
     if (!isfinite(theta)) return WS_ENONFINITE;
-    axial(g, psi, theta, q, chi);
+    cp = cos(psi); sp = sin(psi); ct = cos(theta); st = sin(theta);
+    axial(g, cp, sp, ct, st, q, chi);
+    den0 = ws__bden(g, 1.0 - g->l, 0.0, 1.0);
+    m[0] = q * q;
+    m[1] = ws__bden(g, ws__C(g, cp, ct), st, q * q) / den0;
     r0 = (g->R - g->h * chi[0]) / g->R0;
     r1 = (g->R + g->h * chi[1]) / g->R0;
-    *m = fmin(fmin(r0, r1), fmin(chi[0], -chi[1]) / g->d0);
+    m[2] = fmin(fmin(r0, r1), fmin(chi[0], -chi[1]) / g->d0);
     return WS_OK;
 }
 
@@ -219,8 +230,8 @@ int ws_contact_eval(const ws_geometry *g, double psi, double theta, double phi,
     if (st_) return st_;
     if (!isfinite(phi) || !isfinite(x)) return WS_ENONFINITE;
     qfactor(g, psi, &q);
-    axial(g, psi, theta, q, chi);
     cp = cos(psi); sp = sin(psi); ct = cos(theta); st = sin(theta); t = tan(psi);
+    axial(g, cp, sp, ct, st, q, chi);
     c->y = y; c->z = z;
     for (i = 0; i < 2; i++) {
         double s = i == 0 ? 1.0 : -1.0;       /* +1 left, -1 right */

@@ -149,11 +149,11 @@ static int psim_from_level(const ws_geometry *g, double level, double psi_lim, d
 
 /* max |y| along the orbit with yaw amplitude psim: a scan, then a golden-
    section refinement of the best cell (y is not monotone on large orbits);
-   also the smallest flank margin (ws_flank_margin) seen by the scan. */
+   also the smallest flank margin (ws_domain) seen by the scan. */
 static int ymax_of(const ws_geometry *g, const orbit_ctx *o, double *ymax, double *flank)
 {
     enum { NS = 48 };
-    double best = -1.0, ubest = 0.0, a, b, y, z, th, fl;
+    double best = -1.0, ubest = 0.0, a, b, y, z, th, m[3];
     int i, st;
     *flank = INFINITY;
     for (i = 0; i <= NS; i++) {
@@ -164,8 +164,8 @@ static int ymax_of(const ws_geometry *g, const orbit_ctx *o, double *ymax, doubl
         if (fabs(y) > best) { best = fabs(y); ubest = u; }
         /* the flank margin is symmetric under G1 and G2, so one quarter of
            the orbit tells it for all four */
-        if ((st = ws_flank_margin(g, psi, th, &fl)) < 0) return st;
-        if (fl < *flank) *flank = fl;
+        if ((st = ws_domain(g, psi, th, m)) < 0) return st;
+        if (m[2] < *flank) *flank = m[2];
     }
     a = ubest - 0.5 * M_PI / NS; b = ubest + 0.5 * M_PI / NS;
     if (a < 0.0) a = 0.0;

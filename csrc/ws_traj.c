@@ -27,27 +27,15 @@ static int rhs_pseudo(double tau, const double *y, double *f, void *ctx)
     return ws_pseudo_rates(&tr->g, y[0], y[1], tr->v, f);
 }
 
-/* Distance measures to the end of the model, both 1 at the origin scale:
-   q^2 = 1 - h^2 tan^2 psi and the denominator of (43) over its value at rest. */
-static void domain_measures(const ws_geometry *g, double psi, double theta, double *q2, double *bden)
-{
-    double cp = cos(psi), ht = g->h * tan(psi), C, den0;
-    *q2 = (1.0 - ht) * (1.0 + ht);
-    C = (cos(theta) * cp - g->l) / (cp * cp);
-    den0 = (1.0 - g->l) * (g->k - 1.0 + g->l) * g->h * g->h;
-    *bden = (C * (g->k - C) * g->h * g->h + sin(theta) * sin(theta) * *q2) / den0;
-}
-
 static int events(double t, const double *y, double *gv, void *ctx)
 {
     const ws_traj *tr = (const ws_traj *)ctx;
-    double psi = y[0], theta = y[1], time = tr->pseudo ? y[3] : t, q2, bden, fl, yy, zz, f[2];
+    double psi = y[0], theta = y[1], time = tr->pseudo ? y[3] : t, m[3], yy, zz, f[2];
     int i, st;
-    domain_measures(&tr->g, psi, theta, &q2, &bden);
-    gv[WS_TRAJ_EV_SINGULAR(tr)] = q2 - tr->margin;
-    gv[WS_TRAJ_EV_BSING(tr)] = bden - tr->margin;
-    if ((st = ws_flank_margin(&tr->g, psi, theta, &fl))) return st;
-    gv[WS_TRAJ_EV_FLANK(tr)] = fl - tr->margin;
+    if ((st = ws_domain(&tr->g, psi, theta, m))) return st;
+    gv[WS_TRAJ_EV_SINGULAR(tr)] = m[0] - tr->margin;
+    gv[WS_TRAJ_EV_BSING(tr)] = m[1] - tr->margin;
+    gv[WS_TRAJ_EV_FLANK(tr)] = m[2] - tr->margin;
     for (i = 0; i < tr->nuser; i++) {
         const ws_event_spec *e = &tr->ev[i];
         switch (e->kind) {

@@ -34,7 +34,7 @@ typedef struct {
                         1: state (psi, theta, phi, t), independent tau */
     double margin;   /* domain events fire at q^2 = margin, at a
                         normalised B denominator = margin and at a
-                        flank margin (ws_flank_margin) = margin      */
+                        flank margin = margin (ws_domain)           */
     int nuser;
     ws_event_spec ev[WS_TRAJ_NUSER];
 } ws_traj;

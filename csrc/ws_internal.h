@@ -1,0 +1,18 @@
+/* ws_internal.h - small formulas shared by several files of the core (not public). */
+#ifndef WS_INTERNAL_H
+#define WS_INTERNAL_H
+#include "wheelset.h"
+
+/* C = (cos theta cos psi - l) / cos^2 psi, the bracket of (43)-(46) */
+static inline double ws__C(const ws_geometry *g, double cp, double ct)
+{
+    return (ct * cp - g->l) / (cp * cp);
+}
+
+/* The denominator of B in (43): C (k - C) h^2 + sin^2 theta q^2 */
+static inline double ws__bden(const ws_geometry *g, double C, double st, double q2)
+{
+    return C * (g->k - C) * g->h * g->h + st * st * q2;
+}
+
+#endif
