@@ -26,6 +26,7 @@ int main(void)
     ws_ode_problem p = {0};
     ws_ode_output out = {0};
     double r[3], acc = 0.0, t0, t1, y0[3] = {0.0, 0.0, 0.0}, T;
+    const double rtol[3] = {1e-10, 1e-10, 1e-10}, atol[3] = {1e-12, 1e-12, 1e-12};
     long i, n = 5000000;
     ws_geometry_init(&g, atan(0.2), 0.75, 0.46, 0.3);
     t0 = now();
@@ -41,7 +42,7 @@ int main(void)
     printf("ws_orbit_solve:  %7.1f us per amplitude (period to 1e-14)\n", (t1 - t0) / 2000 * 1e6);
     T = oi.wavelength / 30.0;
     tr.g = g; tr.v = 30.0; tr.margin = 1e-9;
-    ws_traj_problem(&tr, &p, 1e-10, 1e-12, INFINITY, 10000000);
+    ws_traj_problem(&tr, &p, rtol, atol, INFINITY, 10000000);
     y0[0] = oi.psi_max;
     t0 = now();
     ws_ode_solve(&p, 0.0, y0, 1000.0 * T, &out);

@@ -230,11 +230,12 @@ static void t_dynamics(void)
     ws_ode_output out = {0};
     ws_orbit_info oi;
     double y0[3] = {0.02, 0.0, 0.0}, tev[64], yev[64 * 3], E0, E1, T;
+    const double rtol[3] = {1e-13, 1e-13, 1e-13}, atol[3] = {1e-15, 1e-15, 1e-15};
     int which[64];
     ws_geometry_init(&g, atan(0.2), 0.75, 0.46, 0.3);
     tr.g = g; tr.v = 30.0; tr.margin = 1e-9; tr.nuser = 1;
     tr.ev[0].kind = WS_EV_PSI; tr.ev[0].value = 0.0; tr.ev[0].direction = 1; tr.ev[0].terminal = 0;
-    viv(ws_traj_problem(&tr, &p, 1e-13, 1e-15, INFINITY, 1000000), WS_OK, "ws_traj_problem", "status");
+    viv(ws_traj_problem(&tr, &p, rtol, atol, INFINITY, 1000000), WS_OK, "ws_traj_problem", "status");
     out.t_ev = tev; out.y_ev = yev; out.which_ev = which; out.cap_ev = 64;
     ws_orbit_solve(&g, WS_AMP_PSI, 0.02, &oi);
     T = oi.wavelength / 30.0;

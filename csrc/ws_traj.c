@@ -66,8 +66,8 @@ static int events(double t, const double *y, double *gv, void *ctx)
 /*
  * ws_traj_problem - fill an ODE problem for the trajectory described by tr.
  * Given:   tr (geometry, v != 0, x0, pseudo, margin in (0, 1), user events);
- *          rtol > 0, atol >= 0 (the same for every component), max_step > 0,
- *          max_steps > 0
+ *          rtol[n] > 0, atol[n] >= 0 per component (psi, theta, phi, and t
+ *          in pseudo-time: n = 3 or 4), max_step > 0, max_steps > 0
  * Returned: p
  * Status:  WS_OK or WS_EPARAM.
  * Notes:   three domain events are always appended: the approach to the
@@ -75,7 +75,7 @@ static int events(double t, const double *y, double *gv, void *ctx)
  *          singular B and to the edge of a cone flank; the trajectory ends
  *          there with the samples before intact.
  */
-int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, double rtol, double atol,
+int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, const double *rtol, const double *atol,
                     double max_step, long max_steps)
 {
     int i, n;
@@ -90,7 +90,7 @@ int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, double rtol, double atol,
     p->n = n;
     p->rhs = tr->pseudo ? rhs_pseudo : rhs_physical;
     p->ctx = tr;
-    for (i = 0; i < n; i++) { p->rtol[i] = rtol; p->atol[i] = atol; }
+    for (i = 0; i < n; i++) { p->rtol[i] = rtol[i]; p->atol[i] = atol[i]; }
     p->max_step = max_step;
     p->first_step = 0.0;
     p->fixed_step = 0.0;

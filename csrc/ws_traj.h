@@ -44,7 +44,7 @@ typedef struct {
 #define WS_TRAJ_EV_BSING(tr)    ((tr)->nuser + 1)  /* B -> infinity                  */
 #define WS_TRAJ_EV_FLANK(tr)    ((tr)->nuser + 2)  /* a contact leaves its cone flank */
 
-int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, double rtol, double atol,
+int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, const double *rtol, const double *atol,
                     double max_step, long max_steps);
 
 #endif

@@ -448,3 +448,20 @@ def test_max_steps_partial_result():
     assert 1 < len(tr.t) <= 6 and tr.t[-1] < 1000.0
     full = g.simulate(0.3, 0.0, (0, tr.t[-1]), V, t_eval=tr.t)
     np.testing.assert_allclose(tr.psi, full.psi, atol=1e-9)
+
+
+def test_per_component_tolerances():
+    g = wheelset.standard_gauge(0.2)
+    kw = dict(t_span=(0, 2.0), v=30.0, atol=1e-20)
+    same = g.simulate(0.002, 0.0, rtol=(1e-11,) * 3, **kw)
+    scalar = g.simulate(0.002, 0.0, rtol=1e-11, **kw)
+    np.testing.assert_array_equal(same.psi, scalar.psi)
+    # the spin phi grows without bound, so its relative tolerance governs the
+    # steps: loosening it alone must let the integrator take fewer steps
+    loose_phi = g.simulate(0.002, 0.0, rtol=(1e-11, 1e-11, 1e-4), **kw)
+    assert loose_phi.nfev < scalar.nfev, (loose_phi.nfev, scalar.nfev)
+    for bad in [(1e-8, 1e-8), np.ones((2, 3)) * 1e-8]:
+        with pytest.raises(ValueError, match="rtol"):
+            g.simulate(0.002, 0.0, rtol=bad, **kw)
+    with pytest.raises(ValueError, match="atol"):
+        g.simulate(0.002, 0.0, atol=(1e-8, -1.0, 1e-8), t_span=(0, 1), v=30.0)

@@ -14,7 +14,8 @@ G = wheelset.standard_gauge(0.2)
 
 
 def test_results_are_owned_references():
-    r = _core.simulate(G.params, (0.001, 0.0, 0.0), 0.0, 0.5, 30.0, 0.0, False, 1e-10, 1e-12,
+    r = _core.simulate(G.params, (0.001, 0.0, 0.0), 0.0, 0.5, 30.0, 0.0, False, (1e-10,) * 4,
+                       (1e-12,) * 4,
                        np.inf, 1000, 1e-6, None, [])
     plain = {"a": np.empty(3)}
     expected = sys.getrefcount(plain["a"])     # the dict's and the argument's
@@ -42,10 +43,10 @@ def test_no_memory_growth_on_success_and_error_paths():
                             events="yaw_zero")
 
     def bad():
-        # fails inside the C wrapper after the buffers exist: malformed event tuple
+        # fails inside the C wrapper (a malformed event tuple) and leaves by its error label
         with pytest.raises(TypeError):
-            _core.simulate(G.params, (0.001, 0.0, 0.0), 0.0, 0.5, 30.0, 0.0, False, 1e-10,
-                           1e-12, np.inf, 1000, 1e-6, np.linspace(0, 0.5, 5), [("x",)])
+            _core.simulate(G.params, (0.001, 0.0, 0.0), 0.0, 0.5, 30.0, 0.0, False, (1e-10,) * 4,
+                           (1e-12,) * 4, np.inf, 1000, 1e-6, np.linspace(0, 0.5, 5), [("x",)])
 
     def ufuncs():
         G.contact(np.linspace(-0.1, 0.1, 100), 0.001)

@@ -230,14 +230,14 @@ static PyObject *py_geometry_from_hlk(PyObject *self, PyObject *args)
 /* ------------------------------------------------------------ simulate */
 
 /*
- * simulate(params, y0, t0, t1, v, x0, pseudo, rtol, atol, max_step, max_steps,
+ * simulate(params, y0, t0, t1, v, x0, pseudo, rtol[4], atol[4], max_step, max_steps,
  *          margin, t_eval, events) -> dict
  * Thin: validates, allocates every buffer while holding the GIL, runs the C
  * integrator without it, and returns whatever was computed with the status.
  */
 static PyObject *py_simulate(PyObject *self, PyObject *args)
 {
-    double alpha, d0, R0, r, y0[4] = {0, 0, 0, 0}, t0, t1, rtol, atol, max_step, margin;
+    double alpha, d0, R0, r, y0[4] = {0, 0, 0, 0}, t0, t1, rtol[4], atol[4], max_step, margin;
     long max_steps;
     int pseudo, i, n, st;
     PyObject *t_eval_obj, *events_obj, *result = NULL;
@@ -252,9 +252,10 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
     memset(&tr, 0, sizeof tr);
     memset(&p, 0, sizeof p);
     memset(&out, 0, sizeof out);
-    if (!PyArg_ParseTuple(args, "(dddd)(ddd)ddddpdddldOO", &alpha, &d0, &R0, &r,
+    if (!PyArg_ParseTuple(args, "(dddd)(ddd)ddddp(dddd)(dddd)dldOO", &alpha, &d0, &R0, &r,
                           &y0[0], &y0[1], &y0[2], &t0, &t1, &tr.v, &tr.x0, &pseudo,
-                          &rtol, &atol, &max_step, &max_steps, &margin,
+                          &rtol[0], &rtol[1], &rtol[2], &rtol[3], &atol[0], &atol[1],
+                          &atol[2], &atol[3], &max_step, &max_steps, &margin,
                           &t_eval_obj, &events_obj))
         return NULL;
     if (ws_geometry_init(&tr.g, alpha, d0, R0, r) != WS_OK) {

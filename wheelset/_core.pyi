@@ -26,7 +26,8 @@ orbit_limits: _ufunc      # (...) -> (psi_lim,level_lim,status)
 
 def geometry_from_hlk(h: float, l: float, k: float, d: float, /) -> tuple[float, float, float, float]: ...
 def simulate(params: tuple[float, float, float, float], y0: tuple[float, float, float],
-             t0: float, t1: float, v: float, x0: float, pseudo: bool, rtol: float, atol: float,
+             t0: float, t1: float, v: float, x0: float, pseudo: bool,
+             rtol: tuple[float, float, float, float], atol: tuple[float, float, float, float],
              max_step: float, max_steps: int, margin: float, t_eval: Any,
              events: list[tuple[int, float, int, int]], /) -> dict[str, Any]: ...
 

@@ -184,6 +184,22 @@ class PhasePortrait:
                 f"ended_early={int(np.sum(self.status < 0))})")
 
 
+def _tolerance(value, name, time):
+    """rtol/atol as four per-component values (psi, theta, phi, t)."""
+    arr = as_float_array(value, name)
+    n = 4 if time == "pseudo" else 3
+    if arr.ndim == 0:
+        arr = np.full(4, float(arr))
+    elif arr.ndim == 1 and arr.size in (3, n):
+        arr = np.append(arr, arr[2]) if arr.size == 3 else arr.copy()
+    else:
+        raise ValueError(f"{name} must be a scalar or have one value per component "
+                         f"(psi, theta, phi{', t' if n == 4 else ''}), got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {arr}")
+    return arr
+
+
 class DynamicsMixin:
     """Time integration methods of :class:`wheelset.Wheelset`."""
 
@@ -204,8 +220,10 @@ class DynamicsMixin:
             Forward speed [m/s], non-zero.
         phi0, x0 : float
             Initial spin [rad] and track position [m].
-        rtol, atol : float
-            Tolerances of the DOP853 error control (per component).
+        rtol, atol : float or sequence
+            Tolerances of the DOP853 error control: one value for all
+            components, or one per component ``(psi, theta, phi)``, plus
+            ``t`` for ``time="pseudo"`` (default for ``t``: that of ``phi``).
         t_eval : array_like, optional
             Times at which to sample the dense output (within ``t_span``,
             sorted in the direction of integration).  Default: every step.
@@ -250,13 +268,13 @@ class DynamicsMixin:
         if len(pair) != 2:
             raise ValueError(f"t_span must be a pair (t0, t1), got {len(pair)} values")
         t0, t1 = (real_scalar(t, "t_span") for t in pair)
-        rtol = real_scalar(rtol, "rtol")
-        if not 0.0 < rtol < 1.0:
+        rtol = _tolerance(rtol, "rtol", time)
+        if not np.all((rtol > 0.0) & (rtol < 1.0)):
             raise ValueError(f"rtol must be in (0, 1), got {rtol}")
-        if rtol < 1e-15:
+        if np.any(rtol < 1e-15):
             raise ValueError(f"rtol must be >= 1e-15 (below double precision), got {rtol}")
-        atol = real_scalar(atol, "atol")
-        if atol < 0:
+        atol = _tolerance(atol, "atol", time)
+        if np.any(atol < 0):
             raise ValueError(f"atol must be >= 0, got {atol}")
         max_step = real_scalar(max_step, "max_step", finite=False)
         if not max_step > 0:
@@ -287,8 +305,8 @@ class DynamicsMixin:
                 raise ValueError("t_eval must be sorted in the direction of integration")
         specs, names = _parse_events(events)
         pseudo = time == "pseudo"
-        r = _core.simulate(self._p, (psi0, theta0, phi0), t0, t1, v, x0, pseudo, rtol, atol,
-                           max_step, int(max_steps), margin, t_eval, specs)
+        r = _core.simulate(self._p, (psi0, theta0, phi0), t0, t1, v, x0, pseudo,
+                           tuple(rtol), tuple(atol), max_step, int(max_steps), margin, t_eval, specs)
         return self._trajectory(r, pseudo, v, x0, specs, names)
 
     def _trajectory(self, r, pseudo, v, x0, specs, names):
