@@ -7,6 +7,7 @@ the same problem to the same tolerance with the same method (DOP853), and
 the script checks that they agree before it reports a time.
 """
 import math
+import os
 import time
 
 import numpy as np
@@ -105,6 +106,24 @@ def main():
     print(f"  scipy, 3 periods+events{per_scipy * 1e6:9.1f} us")
     print(f"  ratio                  {per_scipy / per_ours:9.1f} x   (agreement "
           f"{np.max(np.abs(np.array(lam_s) / lam[:5] - 1)):.1e} relative)")
+
+    # a phase portrait: many trajectories, spread over threads in C
+    f = wheelset.fig5()
+    psi0 = np.linspace(0.05, 0.7, 16)
+    span = (0.0, 60.0)
+    n_eval = 400
+    t_pp, pp = best_of(lambda: f.phase_portrait(psi0, 0.0, span, time="physical",
+                                                n_eval=n_eval, rtol=rtol, atol=atol), 3)
+
+    def scipy_pp():
+        te = np.linspace(*span, n_eval)
+        return [solve_ivp(scipy_rhs(f, 1.0), span, [p, 0.0, 0.0], method="DOP853", t_eval=te,
+                          rtol=rtol, atol=atol) for p in psi0]
+    t_spp, spp = best_of(scipy_pp, 1)
+    err = max(np.max(np.abs(pp.psi[i] - s.y[0])) for i, s in enumerate(spp))
+    print(f"phase portrait, {len(psi0)} trajectories of the Fig. 5 set (agreement {err:.1e} rad):")
+    print(f"  wheelset.phase_portrait ({os.cpu_count()} threads) {t_pp * 1e3:9.2f} ms")
+    print(f"  loop of solve_ivp DOP853, rhs with math {t_spp * 1e3:9.2f} ms  ratio {t_spp / t_pp:6.1f} x")
 
     # pointwise kernels: a ufunc over a million states vs the same in NumPy
     psi = np.linspace(-0.2, 0.2, 1_000_000)

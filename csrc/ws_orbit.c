@@ -167,6 +167,10 @@ static int ymax_of(const ws_geometry *g, const orbit_ctx *o, double *ymax, doubl
         if ((st = ws_domain(g, psi, th, m)) < 0) return st;
         if (m[2] < *flank) *flank = m[2];
     }
+    /* y is even in u about u = 0 (psi = 0), so a best scan point there is a
+       stationary point: the maximum itself, no refinement needed (the usual
+       case for railway amplitudes) */
+    if (ubest == 0.0) { *ymax = best; return WS_OK; }
     a = ubest - 0.5 * M_PI / NS; b = ubest + 0.5 * M_PI / NS;
     if (a < 0.0) a = 0.0;
     if (b > 0.5 * M_PI) b = 0.5 * M_PI;
