@@ -18,7 +18,7 @@ ext = Extension(
     # Build against NumPy 2 headers but run on every NumPy that
     # pyproject's dependencies admit (>= 1.25).
     define_macros=[("NPY_TARGET_VERSION", "NPY_1_25_API_VERSION")],
-    # -ffast-math would delete the isfinite/isnan checks the core relies on.
+    # Fast-math flags would delete the isfinite/isnan checks the core relies on.
     extra_compile_args=["-std=c99", "-O2", "-fno-fast-math"] if os.name != "nt" else [],
 )
 

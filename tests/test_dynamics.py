@@ -465,3 +465,13 @@ def test_per_component_tolerances():
             g.simulate(0.002, 0.0, rtol=bad, **kw)
     with pytest.raises(ValueError, match="atol"):
         g.simulate(0.002, 0.0, atol=(1e-8, -1.0, 1e-8), t_span=(0, 1), v=30.0)
+
+
+def test_pseudo_time_events_carry_both_times():
+    f = wheelset.fig5()
+    tr = f.simulate(0.3, 0.0, (0, 60), 1.0, time="pseudo",
+                    events={"name": "yaw_zero", "direction": 1}, rtol=1e-12, atol=1e-15)
+    tau_period = float(f.orbit_info(psi_max=0.3).tau_period)
+    T = float(f.period(1.0, psi_max=0.3))
+    np.testing.assert_allclose(np.diff(tr.tau_events[0]), tau_period, rtol=1e-9)
+    np.testing.assert_allclose(np.diff(tr.t_events[0]), T, rtol=1e-9)

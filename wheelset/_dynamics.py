@@ -107,7 +107,10 @@ class Trajectory:
     x, y, z : ndarray
         Track position, lateral and vertical position of the centre [m].
     t_events, y_events : list of ndarray
-        Per requested event, the times and the states ``(psi, theta, phi)``.
+        Per requested event, the physical times and the states
+        ``(psi, theta, phi)``.
+    tau_events : list of ndarray or None
+        Per requested event, the pseudo-times, for ``time="pseudo"``.
     status : int
         0 end reached; 2 terminal event; negative: the integration ended
         early, the samples up to there are intact (see ``message``).
@@ -127,6 +130,7 @@ class Trajectory:
     tau: object
     t_events: list
     y_events: list
+    tau_events: object
     event_names: list
     status: int
     message: str
@@ -334,10 +338,11 @@ class DynamicsMixin:
         y, z = self.position(psi, theta) if m else (np.empty(0), np.empty(0))
         t_events = [tev[which == i] if not pseudo else yev[which == i, 3] for i in range(nuser)]
         y_events = [yev[which == i, :3] for i in range(nuser)]
+        tau_events = [tev[which == i] for i in range(nuser)] if pseudo else None
         return Trajectory(t=np.ascontiguousarray(t), psi=psi, theta=theta, phi=phi,
                           x=x0 + v * np.asarray(t), y=np.asarray(y), z=np.asarray(z),
                           tau=s.copy() if pseudo else None, t_events=t_events,
-                          y_events=y_events, event_names=names, status=int(status),
+                          y_events=y_events, tau_events=tau_events, event_names=names, status=int(status),
                           message=message, nfev=r["nfev"], naccept=r["naccept"],
                           nreject=r["nreject"], v=v, geometry=self)
 
