@@ -21,6 +21,7 @@ class build_ext_also_in_source(build_ext):
         if not self.inplace:
             self.copy_extensions_to_source()
 
+
 # The core's own test and benchmark programs are not part of the extension.
 core_sources = sorted(
     f for f in glob.glob(os.path.join("csrc", "*.c"))
