@@ -7,7 +7,7 @@ returns NumPy arrays.
 
 >>> import wheelset
 >>> g = wheelset.standard_gauge(conicity=0.2)
->>> g.omega(30.0) > g.omega_klingel(30.0)
+>>> bool(g.omega(30.0) > g.omega_klingel(30.0))   # Klingel underestimates
 True
 """
 import math

@@ -193,10 +193,12 @@ class Wheelset(DynamicsMixin):
 
     Examples
     --------
-    >>> import wheelset
+    >>> import math, wheelset
     >>> g = wheelset.Wheelset(alpha=math.atan(0.2), d0=0.75, R0=0.46, r=0.3)
-    >>> round(g.omega(30.0) / g.omega_klingel(30.0), 6)   # 1/sqrt(1 - l), eq. (57)
-    1.038337
+    >>> round(float(g.omega(30.0) / g.omega_klingel(30.0)), 6)   # 1/sqrt(1 - l), eq. (57)
+    1.038483
+    >>> round(1 / math.sqrt(1 - g.l), 6)
+    1.038483
     """
 
     def __init__(self, alpha, d0, R0, r):
