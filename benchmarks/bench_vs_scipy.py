@@ -101,7 +101,7 @@ def main():
     t_s, lam_s = best_of(scipy_periods, 1)
     per_scipy = t_s / 5
     per_ours = t_q / len(amps)
-    print(f"wavelength at one amplitude (to 1e-12):")
+    print("wavelength at one amplitude (to 1e-12):")
     print(f"  wheelset quadrature    {per_ours * 1e6:9.1f} us")
     print(f"  scipy, 3 periods+events{per_scipy * 1e6:9.1f} us")
     print(f"  ratio                  {per_scipy / per_ours:9.1f} x   (agreement "

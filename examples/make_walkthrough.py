@@ -20,7 +20,6 @@ paper's printed errors corrected. This notebook walks through
 SI units and radians throughout."""),
 code("""import math
 import numpy as np
-import matplotlib
 import matplotlib.pyplot as plt
 import wheelset
 from wheelset import plot as wsplot

@@ -1,9 +1,7 @@
 """The report CLI: files, sections, table numbers against first principles, bad input."""
 import math
 import os
-import re
 
-import numpy as np
 import pytest
 
 pytest.importorskip("matplotlib")
