@@ -27,19 +27,8 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: error: {message}")
 
 
-def _positive(name):
-    def conv(s):
-        try:
-            x = float(s)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {s!r}") from None
-        if not (math.isfinite(x) and x > 0):
-            raise argparse.ArgumentTypeError(f"{name} must be a finite number > 0, got {s}")
-        return x
-    return conv
-
-
-def _real(name):
+def _number(name, positive=False):
+    """An argparse type: a finite float (> 0 if ``positive``), errors naming ``name``."""
     def conv(s):
         try:
             x = float(s)
@@ -47,8 +36,18 @@ def _real(name):
             raise argparse.ArgumentTypeError(f"{name} must be a number, got {s!r}") from None
         if not math.isfinite(x):
             raise argparse.ArgumentTypeError(f"{name} must be finite, got {s}")
+        if positive and not x > 0:
+            raise argparse.ArgumentTypeError(f"{name} must be a finite number > 0, got {s}")
         return x
     return conv
+
+
+def _positive(name):
+    return _number(name, positive=True)
+
+
+def _real(name):
+    return _number(name)
 
 
 def _geometry_options(p, many=False):
