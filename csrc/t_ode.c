@@ -600,6 +600,39 @@ static void t_blowup(int *status)
     vrange(o.t_final, 0.999, 1.001, "ws_ode_solve", "blow-up t_final", status);
 }
 
+/* y' = 1 on the domain y < 1; outside it the rhs refuses */
+static int f_edge(double t, const double *y, double *dy, void *ctx)
+{
+    (void)t; (void)ctx;
+    dy[0] = 1.0;
+    return y[0] < 1.0 ? 0 : WS_EDOMAIN;
+}
+
+static int g_edge(double t, const double *y, double *g, void *ctx)
+{
+    (void)t; (void)ctx;
+    g[0] = y[0] - 0.999;
+    return 0;
+}
+
+/* Approaching the edge of the rhs's domain: without shrink_on_rhs_error a
+   large step that lands outside ends the run; with it the steps shrink and
+   the terminal event just inside the edge stops the run there. */
+static void t_edge(int *status)
+{
+    ws_ode_problem p;
+    ws_ode_output o;
+    double y0[1] = {0.0};
+    setup(&p, 1, f_edge, 1e-10, 1e-12);
+    p.nevents = 1; p.events = g_edge; p.direction[0] = 1; p.terminal[0] = 1;
+    memset(&o, 0, sizeof o);
+    viv(ws_ode_solve(&p, 0.0, y0, 5.0, &o), WS_EDOMAIN, "ws_ode_solve", "edge, no shrink", status);
+    p.shrink_on_rhs_error = 1;
+    memset(&o, 0, sizeof o);
+    viv(ws_ode_solve(&p, 0.0, y0, 5.0, &o), WS_WTERMINAL, "ws_ode_solve", "edge, shrink", status);
+    vvd(o.t_final, 0.999, 1e-12, "ws_ode_solve", "edge event time", status);
+}
+
 int main(int argc, char *argv[])
 {
     int status = 0;
@@ -613,6 +646,7 @@ int main(int argc, char *argv[])
     t_sampling(&status);
     t_errors(&status);
     t_blowup(&status);
+    t_edge(&status);
     if (status)
         printf("t_ode validation failed! (%d of %d checks failed)\n", nfail, ntests);
     else

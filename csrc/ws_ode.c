@@ -172,6 +172,18 @@ static int ws__f(ws_ode_state *s, const ws_ode_problem *p,
     return WS_OK;
 }
 
+/* A status from the rhs itself (not a non-finite value) with
+ * shrink_on_rhs_error set: reject the step and retry with h/4.  Returns 1
+ * if the step is to be retried. */
+static int ws__shrink(ws_ode_state *s, const ws_ode_problem *p, int rc, double h)
+{
+    if (!p->shrink_on_rhs_error || rc >= 0 || rc == WS_ENONFINITE) return 0;
+    s->h = 0.25 * h;
+    s->reject = 1;
+    s->nreject++;
+    return 1;
+}
+
 /* Hairer's initial step guess (hinit of dop853.f, iord = 8): the step for
  * which an explicit Euler step would have local error ~0.01 in the
  * weighted norm, bounded by 100 times the first crude guess.  Uses one
@@ -393,7 +405,11 @@ int ws_ode_step(ws_ode_state *s, const ws_ode_problem *p)
                 yt[i] = s->y[i] + h * acc;
             }
             rc = ws__f(s, p, s->t + ws_C[st] * h, yt, s->k[st]);
-            if (rc) return rc;
+            if (rc) break;
+        }
+        if (rc) {
+            if (ws__shrink(s, p, rc, h)) continue;
+            return rc;
         }
         /* the increment sum b_j k_j (dop853's k4) is needed again by the
            3rd order estimator */
@@ -441,7 +457,10 @@ int ws_ode_step(ws_ode_state *s, const ws_ode_problem *p)
 
         /* accepted */
         rc = ws__f(s, p, s->t + h, ynew, s->k[12]);   /* FSAL: f(t+h, y1) */
-        if (rc) return rc;
+        if (rc) {
+            if (ws__shrink(s, p, rc, h)) continue;
+            return rc;
+        }
 
         if (!s->dense_off) {
             double *yd = s->ytmp;

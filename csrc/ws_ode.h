@@ -44,6 +44,12 @@ typedef struct {
      * one shortened to hit t_end) with no error control; 0 = adaptive.
      * MUST be set (to 0 normally): zero-initialise the struct. */
     double fixed_step;
+    /* 1: a negative status from rhs at a trial point (the rhs left its
+     * domain) rejects the step and retries with a quarter of it, so the
+     * solution can approach the edge of the domain until an event inside
+     * it stops the integration (or the step size underflows); 0: such a
+     * status ends the integration at once. */
+    int shrink_on_rhs_error;
 } ws_ode_problem;
 
 /* Caller-owned stepper state.  Treat as opaque except for the fields marked

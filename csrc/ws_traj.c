@@ -94,6 +94,9 @@ int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, const double *rtol, const do
     p->max_step = max_step;
     p->first_step = 0.0;
     p->fixed_step = 0.0;
+    /* trial stages may land beyond a singular B or a singular line; shrink
+       the step so that the domain events, which lie inside, can fire */
+    p->shrink_on_rhs_error = 1;
     p->max_steps = max_steps;
     p->nevents = tr->nuser + 3;
     p->events = events;
