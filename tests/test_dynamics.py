@@ -351,12 +351,16 @@ def test_terminal_event_and_level_events():
 
 
 # ------------------------------------------------------------------ domain
-def test_fig5_beyond_separatrix_physical_ends_with_singular_message():
+def test_fig5_orbit_leaving_the_flanks_ends_with_a_domain_message():
+    """A physical motion ends, with a status naming why, where a contact
+    leaves its cone flank; the samples before are intact.
+
+    (For the Fig. 5 set every state on the flanks lies inside the separatrix,
+    so this is how a physical trajectory reaches the end of the model.)
+    """
     g = wheelset.fig5()
-    psi0, th0 = 0.5, 0.6
-    lim = g.first_integral(g.fixed_points().saddles[1, 0], 0.0)   # separatrix level
-    assert g.first_integral(psi0, th0) > 1.5 * lim
-    assert abs(g.h * math.tan(psi0)) < 1
+    psi0, th0 = 0.85, 0.0
+    assert g.contact(psi0, th0).status.max() == 0          # starts on the flanks
     tr = g.simulate(psi0, th0, (0, 100.0), V)
     assert tr.status < 0 and not tr.success
     assert len(tr.t) > 1
@@ -367,9 +371,20 @@ def test_fig5_beyond_separatrix_physical_ends_with_singular_message():
     m = tr.t < 0.8 * tr.t[-1]
     ref = scipy_traj(g, [psi0, th0, 0.0], (0, tr.t[m][-1]), V, tr.t[m], rtol=1e-12)
     np.testing.assert_allclose(tr.psi[m], ref.y[0], atol=1e-8, rtol=0)
-    msg = tr.message
-    print("message:", msg)
-    assert "B" in msg or "singular line" in msg, msg
+    print("message:", tr.message)
+    assert "flank" in tr.message, tr.message
+    # where it ended, a contact is at the edge of its flank (first principles:
+    # the rolling radius or the axial coordinate of a contact reaches 0)
+    c = g.contact(tr.psi[-1], tr.theta[-1])
+    edge = min(np.min(c.rolling_radius) / g.R0, c.chi[0] / g.d0, -c.chi[1] / g.d0)
+    assert abs(edge) < 1e-5, edge
+
+
+def test_physical_start_off_the_flanks_is_refused():
+    g = wheelset.fig5()
+    assert g.contact(0.5, 0.6).status.max() > 0
+    with pytest.raises(ValueError, match="flank"):
+        g.simulate(0.5, 0.6, (0, 1.0), V)
 
 
 def test_pseudo_time_reaches_singular_line():

@@ -42,6 +42,8 @@ static int k_position(const ws_geometry *g, const double *in, double *o)
 { return ws_position(g, in[0], in[1], &o[0], &o[1]); }
 static int k_B(const ws_geometry *g, const double *in, double *o)
 { return ws_B(g, in[0], in[1], in[2], &o[0]); }
+static int k_domain(const ws_geometry *g, const double *in, double *o)
+{ return ws_domain(g, in[0], in[1], o); }
 static int k_rates(const ws_geometry *g, const double *in, double *o)
 { return ws_rates(g, in[0], in[1], in[2], o); }
 static int k_field_pseudo(const ws_geometry *g, const double *in, double *o)
@@ -165,6 +167,8 @@ static const uspec USPECS[] = {
     {"geometry", {k_geometry, 0, 6, 0}, NULL, "(alpha,d0,R0,r) -> (h,d,R,z0,k,l,status)"},
     {"position", {k_position, 2, 2, 0}, NULL, "(alpha,d0,R0,r,psi,theta) -> (y,z,status)"},
     {"B", {k_B, 3, 1, 0}, NULL, "(alpha,d0,R0,r,psi,theta,v) -> (B,status)"},
+    {"domain", {k_domain, 2, 3, 0}, NULL,
+     "(alpha,d0,R0,r,psi,theta) -> (q^2, B denominator/rest, flank margin, status)"},
     {"rates", {k_rates, 3, 3, 0}, NULL, "(alpha,d0,R0,r,psi,theta,v) -> (dpsi,dtheta,dphi,status)"},
     {"field_pseudo", {k_field_pseudo, 2, 2, 0}, NULL, "(alpha,d0,R0,r,psi,theta) -> (psi',theta',status)"},
     {"jacobian_pseudo", {k_jacobian_pseudo, 2, 4, 0}, NULL, "(alpha,d0,R0,r,psi,theta) -> (J00,J01,J10,J11,status)"},

@@ -10,6 +10,7 @@ _ufunc = np.ufunc
 geometry: _ufunc          # (alpha,d0,R0,r) -> (h,d,R,z0,k,l,status)
 position: _ufunc          # (...,psi,theta) -> (y,z,status)
 B: _ufunc                 # (...,psi,theta,v) -> (B,status)
+domain: _ufunc            # (...,psi,theta) -> (q^2,B denominator/rest,flank margin,status)
 rates: _ufunc             # (...,psi,theta,v) -> (dpsi,dtheta,dphi,status)
 field_pseudo: _ufunc      # (...,psi,theta) -> (psi',theta',status)
 jacobian_pseudo: _ufunc   # (...,psi,theta) -> (J00,J01,J10,J11,status)

@@ -295,6 +295,10 @@ class DynamicsMixin:
                              f"{self.psi_singular:.6g} rad, got {psi0}")
         if time == "physical":
             self.B(psi0, theta0, v)   # raises naming psi/theta where B is singular
+            if not _core.domain(*self._p, psi0, theta0)[2] > 0:
+                raise ValueError(f"psi0={psi0}, theta0={theta0}: a contact lies off its cone "
+                                 "flank here, outside the physical single-contact model "
+                                 "(time='pseudo' integrates the field there)")
         if t_eval is not None:
             t_eval = as_float_array(t_eval, "t_eval")
             if t_eval.ndim != 1:
@@ -332,7 +336,7 @@ class DynamicsMixin:
         if status == _core.WS_ESTEPSIZE and m:
             # The step size collapses just before a domain event can fire when
             # the field blows up fast; name the cause from the last state.
-            message = self._domain_message(Y[m - 1, 0], Y[m - 1, 1], v, pseudo) or message
+            message = self._domain_message(Y[m - 1, 0], Y[m - 1, 1], pseudo) or message
         t = Y[:, 3] if pseudo else s
         psi, theta, phi = Y[:, 0].copy(), Y[:, 1].copy(), Y[:, 2].copy()
         y, z = self.position(psi, theta) if m else (np.empty(0), np.empty(0))
@@ -346,20 +350,16 @@ class DynamicsMixin:
                           message=message, nfev=r["nfev"], naccept=r["naccept"],
                           nreject=r["nreject"], v=v, geometry=self)
 
-    def _domain_message(self, psi, theta, v, pseudo):
-        q2 = 1.0 - (self.h * math.tan(psi)) ** 2
-        if q2 < 1e-3:
-            return _DOMAIN_SINGULAR.replace("fell below margin", f"= {q2:.2g}")
-        if not pseudo and np.any(self.contact(psi, theta).status != 0):
+    def _domain_message(self, psi, theta, pseudo):
+        """Name the end of the model next to (psi, theta), from the same three
+        measures the terminal domain events use (ws_domain)."""
+        q2, bden, flank, st = _core.domain(*self._p, psi, theta)
+        if st < 0 or q2 < 1e-3:
+            return _DOMAIN_SINGULAR.replace("fell below margin", f"= {float(q2):.2g}")
+        if not pseudo and flank < 1e-3:
             return _DOMAIN_FLANK
-        if not pseudo:
-            try:
-                ratio = abs(float(self.B(psi, theta, v)) / float(self.B(0.0, 0.0, v)))
-            except ValueError:
-                ratio = math.inf
-            if ratio > 1e3:
-                return _DOMAIN_B.replace("(its denominator fell below margin times its value "
-                                         "at rest)", f"(B = {ratio:.3g} times its value at rest)")
+        if not pseudo and bden < 1e-3:
+            return _DOMAIN_B.replace("fell below margin", f"= {float(bden):.2g}")
         return None
 
     def phase_portrait(self, psi0, theta0, t_span, v=1.0, *, time="pseudo", n_eval=400,
