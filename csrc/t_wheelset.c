@@ -65,12 +65,9 @@ static void t_geometry(void)
 {
     ws_geometry g, g2;
     viv(ws_geometry_init(&g, 0.05, 0.75, 0.46, 0.3), WS_OK, "ws_geometry_init", "status");
-    vvd(g.h, tan(0.05), 1e-16, "ws_geometry_init", "h");
-    /* at rest the contact is at lateral d0 and depth R0 (Fig. 3): the rail
-       axis is at distance r along the normal (sin a, -cos a) */
-    vvd(g.d, 0.75 + 0.3 * sin(0.05), 1e-15, "ws_geometry_init", "d");
-    vvd(g.z0, 0.46 + 0.3 * cos(0.05), 1e-15, "ws_geometry_init", "z0");
-    vvd(g.R - g.h * g.d0, g.R0, 1e-15, "ws_geometry_init", "R - h d0 = R0");
+    /* the derived fields are checked through what they must produce: the
+       rest contact at lateral d0 and depth R0 on the rail cylinders
+       (t_contact), not restated here */
     viv(ws_geometry_init(&g2, 0.0, 0.75, 0.46, 0.3), WS_EPARAM, "ws_geometry_init", "alpha 0");
     viv(ws_geometry_init(&g2, M_PI / 2, 0.75, 0.46, 0.3), WS_EPARAM, "ws_geometry_init", "alpha pi/2");
     viv(ws_geometry_init(&g2, 0.1, -1.0, 0.46, 0.3), WS_EPARAM, "ws_geometry_init", "d0 < 0");
