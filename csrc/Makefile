@@ -4,7 +4,7 @@ CC ?= cc
 CFLAGS ?= -std=c99 -O2 -Wall -Wextra -pedantic -fno-fast-math
 LDLIBS = -lm
 CORE = ws_geometry.c ws_field.c ws_orbit.c ws_roots.c ws_ode.c ws_traj.c ws_periodic.c \
-       ws_spline.c ws_profile.c ws_yaw.c
+       ws_spline.c ws_profile.c ws_yaw.c ws_dims.c
 BUILD ?= ./build
 
 all: $(BUILD)/t_wheelset $(BUILD)/t_ode $(BUILD)/t_profile $(BUILD)/t_yaw

@@ -255,6 +255,66 @@ def test_dimensions_refuse_profiles_without_a_flange():
         w.flange_height()
 
 
+def _measured(w):
+    """Each dimension of ``w`` as the package measures it, or the ValueError."""
+    out = {}
+    for name in ("flange_height", "flange_thickness", "qr"):
+        try:
+            out[name] = getattr(w, name)()
+        except ValueError as exc:
+            out[name] = exc
+    return out
+
+
+def _worn_wheels():
+    from wheelset import fleet
+    rng = np.random.default_rng(20261216)
+    wheels = [fleet.worn_s1002(h, f, n, rng) for h, f, n in
+              [(0.0, 0.0, 0.0), (0.004, 0.0, 0.0), (0.0, 0.004, 0.0), (0.004, 0.004, 1e-4)]]
+    wheels += [fleet.worn_s1002(rng.uniform(0, 0.004), rng.uniform(0, 0.004),
+                                rng.uniform(0, 1e-4), rng) for _ in range(24)]
+    return wheels
+
+
+@pytest.mark.parametrize("scipy_spline", [False, True], ids=["LDLt spline", "SciPy spline"])
+def test_dimensions_equal_the_slow_python_reference(s1002, scipy_spline):
+    # The C core's one-pass Sh, Sd, qR (ws_dims.c) against the pure-Python
+    # algorithm it replaced (tests/slow_dims.py), on S1002 and worn wheels
+    # (hollow and flange wear, measurement noise up to 0.1 mm); with the
+    # reference on SciPy's natural spline too, an independent solve.
+    import slow_dims
+    for w in [s1002, s1002.mirrored().mirrored()] + _worn_wheels():
+        ref = slow_dims.dimensions(w, scipy=scipy_spline)
+        got = _measured(w)
+        for name in ref:
+            assert isinstance(ref[name], float), (w.name, name, ref[name])
+            assert abs(got[name] - ref[name]) <= 1e-12, (w.name, name, got[name], ref[name])
+
+
+def test_dimensions_refusals_equal_the_slow_python_reference(s1002):
+    # the same refusals as the reference: no taping line, no flange, and a
+    # flange 11 mm high (Sh and Sd exist, but the flank never passes 2 mm
+    # below the tip on the tread side of the Sd point, so no qR)
+    import slow_dims
+    x = np.linspace(-0.07, 0.06, 1301)
+    low = P.Wheel(x, 0.011 * np.exp(-((x + 0.055) / 0.008) ** 2))
+    cases = [(P.cone(0.05), "no flange"), (s1002.mirrored(), "no flange"),
+             (P.Wheel(np.linspace(0.01, 0.05, 10), np.zeros(10)), "taping line"),
+             (low, "qR")]
+    for w, why in cases:
+        ref = slow_dims.dimensions(w)
+        got = _measured(w)
+        for name in ref:
+            if isinstance(ref[name], float):
+                assert abs(got[name] - ref[name]) <= 1e-12
+            else:
+                assert isinstance(got[name], ValueError), (why, name)
+                assert ref[name] in str(got[name]) or ref[name] == why
+    assert isinstance(_measured(low)["flange_thickness"], float)
+    with pytest.raises(ValueError, match="qR: the flank does not pass 2 mm below"):
+        low.qr()
+
+
 # --------------------------------------------------------------------------
 # points constructors
 

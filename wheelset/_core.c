@@ -24,6 +24,7 @@
 #include "ws_periodic.h"
 #include "ws_profile.h"
 #include "ws_yaw.h"
+#include "ws_dims.h"
 #include <limits.h>
 
 /* ---------------------------------------------------------------- kernels */
@@ -1187,6 +1188,52 @@ fail:
     return result;
 }
 
+/* ------------------------------------------------ wheel dimensions (EN 15313) */
+
+/*
+ * wheel_dims(x, f) -> (fail, h0, tip_lateral, tip_height, x_sd, x_qr)
+ * Sh, Sd and qR of a wheel profile in one pass without the GIL (fleets measure
+ * thousands of wheels on threads); fail is a WS_DIMS_* code saying which of
+ * the returned points were found.  x strictly increasing, finite.
+ */
+static PyObject *py_wheel_dims(PyObject *self, PyObject *args)
+{
+    PyObject *xo, *fo, *result = NULL;
+    PyArrayObject *x = NULL, *f = NULL;
+    double *work = NULL;
+    ws_dims d;
+    npy_intp n;
+    int st;
+    (void)self;
+    if (!PyArg_ParseTuple(args, "OO", &xo, &fo)) return NULL;
+    x = (PyArrayObject *)PyArray_FROMANY(xo, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
+    if (x == NULL) return NULL;
+    f = (PyArrayObject *)PyArray_FROMANY(fo, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
+    if (f == NULL) goto fail;
+    n = PyArray_DIM(x, 0);
+    if (n != PyArray_DIM(f, 0) || n < 3 || n > 10000000) {
+        PyErr_SetString(PyExc_ValueError, "wheel_dims: x and f need the same length, 3 to 1e7");
+        goto fail;
+    }
+    work = PyMem_RawMalloc((size_t)WS_DIMS_WORK(n) * sizeof *work);
+    if (work == NULL) { PyErr_NoMemory(); goto fail; }
+    Py_BEGIN_ALLOW_THREADS
+    st = ws_wheel_dims((const double *)PyArray_DATA(x), (const double *)PyArray_DATA(f),
+                       (int)n, work, &d);
+    Py_END_ALLOW_THREADS
+    if (st != WS_OK) {
+        PyErr_Format(PyExc_ValueError, "wheel_dims: status %d (need strictly increasing, "
+                     "finite points)", st);
+        goto fail;
+    }
+    result = Py_BuildValue("(iddddd)", d.fail, d.h0, d.tip_lateral, d.tip_height, d.x_sd,
+                           d.x_qr);
+fail:
+    PyMem_RawFree(work);
+    Py_XDECREF(x); Py_XDECREF(f);
+    return result;
+}
+
 static PyMethodDef METHODS[] = {
     {"simulate", py_simulate, METH_VARARGS, "Integrate one trajectory (see wheelset.Wheelset.simulate)."},
     {"simulate_many", py_simulate_many, METH_VARARGS,
@@ -1209,6 +1256,8 @@ static PyMethodDef METHODS[] = {
      "ywavelength(pair, y_max, rtol, atol, max_jumps) -> (lambda, y_min, njumps, status)."},
     {"ysimulate", py_ysimulate, METH_VARARGS,
      "ysimulate(pair, y0, psi0, s_eval, rtol, atol, max_jumps) -> (x, table, lambda, jumps, status)."},
+    {"wheel_dims", py_wheel_dims, METH_VARARGS,
+     "wheel_dims(x, f) -> (fail, h0, tip_lateral, tip_height, x_sd, x_qr): EN 15313 points."},
     {NULL, NULL, 0, NULL}
 };
 
@@ -1257,6 +1306,8 @@ PyMODINIT_FUNC PyInit__core(void)
             goto fail;
     }
     ADDINT(WS_AMP_PSI); ADDINT(WS_AMP_THETA); ADDINT(WS_AMP_Y); ADDINT(WS_AMP_LEVEL);
+    ADDINT(WS_DIMS_ALL); ADDINT(WS_DIMS_NOTAPING); ADDINT(WS_DIMS_NOFLANGE);
+    ADDINT(WS_DIMS_NOSD); ADDINT(WS_DIMS_NOQR);
 #undef ADDINT
     return m;
 fail:

@@ -175,81 +175,6 @@ def _smooth(x, y, tol):
     return g_lo
 
 
-class _Spline:
-    """Natural cubic interpolating spline of samples (x strictly increasing)."""
-
-    def __init__(self, x, y):
-        self.x = x
-        self.y = y
-        n = x.size
-        self.m = np.zeros(n)
-        if n > 2:
-            h, qa, qb, qc, r0, r1 = _reinsch_matrices(x)
-            self.m[1:-1] = _banded_spd_solve(r0, r1, np.zeros(max(n - 4, 0)),
-                                             _qt_times(qa, qb, qc, y))
-
-    def __call__(self, t):
-        x, y, m = self.x, self.y, self.m
-        t = np.asarray(t, dtype=np.float64)
-        i = np.minimum(np.maximum(np.searchsorted(x, t, side="right") - 1, 0), x.size - 2)
-        h = x[i + 1] - x[i]
-        a = (x[i + 1] - t) / h
-        b = (t - x[i]) / h
-        return (a * y[i] + b * y[i + 1]
-                + ((a ** 3 - a) * m[i] + (b ** 3 - b) * m[i + 1]) * h * h / 6.0)
-
-    def crossings(self, level, lo, hi):
-        """Sorted laterals in [lo, hi] where the spline equals ``level``."""
-        x = self.x
-        knots = x[(x > lo) & (x < hi)]
-        grid = np.concatenate(([lo], knots, [hi]))
-        # subdivide each knot interval so that a cubic's up to 3 roots separate
-        frac = np.array([0.0, 0.25, 0.5, 0.75])
-        fine = np.append((grid[:-1, None] + np.diff(grid)[:, None] * frac).ravel(), grid[-1])
-        f = self(fine) - level
-        out = list(fine[f == 0.0])
-        idx = np.nonzero(f[:-1] * f[1:] < 0)[0]
-        a, b = fine[idx].copy(), fine[idx + 1].copy()
-        fa = f[idx]
-        for _ in range(48):          # brackets of <= 1/4 knot interval: 2^-48 of it
-            c = 0.5 * (a + b)
-            fc = self(c) - level
-            left = np.sign(fc) == np.sign(fa)
-            a = np.where(left, c, a)
-            fa = np.where(left, fc, fa)
-            b = np.where(left, b, c)
-        out.extend(0.5 * (a + b))
-        return np.sort(np.array(out, dtype=np.float64))
-
-    def maximum(self, lo, hi):
-        """(lateral, value) of the spline's largest value on [lo, hi]."""
-        x = self.x
-        inside = np.nonzero((x >= lo) & (x <= hi))[0]
-        if inside.size == 0:
-            raise ValueError("no samples in the interval")
-        k = inside[np.argmax(self.y[inside])]
-        a, b = x[max(k - 1, 0)], x[min(k + 1, x.size - 1)]
-        a, b = max(a, lo), min(b, hi)
-        # golden section on the bracketing two intervals (the spline is smooth there)
-        g = (math.sqrt(5.0) - 1.0) / 2.0
-        c, d = b - g * (b - a), a + g * (b - a)
-        fc, fd = float(self(c)), float(self(d))
-        for _ in range(60):          # 0.618^60 ~ 3e-13 of the bracket
-            if fc > fd:
-                b, d, fd = d, c, fc
-                c = b - g * (b - a)
-                fc = float(self(c))
-            else:
-                a, c, fc = c, d, fd
-                d = a + g * (b - a)
-                fd = float(self(d))
-        t = 0.5 * (a + b)
-        v = float(self(t))
-        if self.y[k] > v:
-            return float(x[k]), float(self.y[k])
-        return t, v
-
-
 # --------------------------------------------------------------------------
 # Validation of points
 
@@ -398,7 +323,7 @@ class Profile:
     """
 
     kind = "profile"
-    __slots__ = ("lateral", "height", "name", "source", "_spline")
+    __slots__ = ("lateral", "height", "name", "source", "_dims")
 
     def __init__(self, lateral, height, *, units="m", name="", smooth=None, source=""):
         lat, hgt = _clean_points(lateral, height, units, smooth)
@@ -411,7 +336,7 @@ class Profile:
         object.__setattr__(self, "height", hgt)
         object.__setattr__(self, "name", name)
         object.__setattr__(self, "source", source)
-        object.__setattr__(self, "_spline", None)
+        object.__setattr__(self, "_dims", None)
 
     @classmethod
     def _trusted(cls, lat, hgt, name, source):
@@ -443,10 +368,6 @@ class Profile:
             else self.name + " (mirrored)"
         return type(self)._trusted(-self.lateral[::-1], self.height[::-1], name, self.source)
 
-    def _interp(self):
-        if self._spline is None:
-            object.__setattr__(self, "_spline", _Spline(self.lateral, self.height))
-        return self._spline
 
 
 class Wheel(Profile):
@@ -466,20 +387,28 @@ class Wheel(Profile):
     kind = "wheel"
     __slots__ = ()
 
+    def _measure(self):
+        """The EN 15313 points, measured once per wheel in the C core (without
+        the GIL): ``(fail, h0, tip lateral, tip height, x_sd, x_qr)``, with
+        ``fail`` a ``WS_DIMS_*`` code naming the first measurement that failed."""
+        if self._dims is None:
+            from . import _core
+            object.__setattr__(self, "_dims", _core.wheel_dims(self.lateral, self.height))
+        return self._dims
+
     def _flange(self):
-        """(spline, taping height, tip lateral, tip height), or ValueError."""
+        """(taping height, tip lateral, tip height), or ValueError."""
+        from . import _core
+        fail, h0, tip_lat, tip_h, _, _ = self._measure()
         lat = self.lateral
-        if not lat[0] < 0.0 < lat[-1]:
+        if fail == _core.WS_DIMS_NOTAPING:
             raise ValueError(f"the taping line (lateral 0) is outside the profile "
                              f"({lat[0]:.6g} .. {lat[-1]:.6g} m): cannot measure flange "
                              "dimensions")
-        sp = self._interp()
-        h0 = float(sp(0.0))
-        tip_lat, tip_h = sp.maximum(lat[0], 0.0)
-        if not tip_lat < 0.0 or tip_h - h0 <= 0.010:
+        if fail == _core.WS_DIMS_NOFLANGE:
             raise ValueError("no flange found: the profile does not rise more than 10 mm "
                              "above the taping line at negative lateral (the flange side)")
-        return sp, h0, tip_lat, tip_h
+        return h0, tip_lat, tip_h
 
     def flange_height(self):
         """Flange height Sh (m), EN 15313: flange tip above the taping line.
@@ -487,16 +416,16 @@ class Wheel(Profile):
         The flange tip is the highest point at negative lateral; the taping line
         is at lateral 0.  28 mm for nominal S1002.
         """
-        _, h0, _, tip_h = self._flange()
+        h0, _, tip_h = self._flange()
         return tip_h - h0
 
     def _sd_point(self):
-        sp, h0, tip_lat, tip_h = self._flange()
-        roots = sp.crossings(h0 + 0.010, tip_lat, 0.0)
-        if roots.size == 0:
+        from . import _core
+        self._flange()
+        if self._measure()[0] == _core.WS_DIMS_NOSD:
             raise ValueError("flange thickness: the flank does not pass 10 mm above the "
                              "taping line between the flange tip and the taping line")
-        return sp, tip_lat, tip_h, float(roots[0])
+        return self._measure()[4]
 
     def flange_thickness(self):
         """Flange thickness Sd (m), EN 15313.
@@ -509,8 +438,7 @@ class Wheel(Profile):
         ``height(0) + 10 mm`` on the tread side of the flange tip.  32.5 mm for
         nominal S1002.
         """
-        _, _, _, x_sd = self._sd_point()
-        return x_sd - float(self.lateral[0])
+        return self._sd_point() - float(self.lateral[0])
 
     def qr(self):
         """Flange slope dimension qR (m), EN 15313.
@@ -519,11 +447,11 @@ class Wheel(Profile):
         and the flank point where Sd is measured (10 mm above the taping line).
         About 10.8 mm for nominal S1002.
         """
-        sp, tip_lat, tip_h, x_sd = self._sd_point()
-        roots = sp.crossings(tip_h - 0.002, tip_lat, x_sd)
-        if roots.size == 0:
+        from . import _core
+        x_sd = self._sd_point()
+        if self._measure()[0] == _core.WS_DIMS_NOQR:
             raise ValueError("qR: the flank does not pass 2 mm below the flange tip")
-        return x_sd - float(roots[0])
+        return x_sd - self._measure()[5]
 
 
 class Rail(Profile):
