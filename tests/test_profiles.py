@@ -3,6 +3,7 @@ the point constructors' refusals, the smoothing spline, and the file readers
 and writers (on files the tests write themselves)."""
 import math
 import os
+import re
 import stat
 
 import numpy as np
@@ -593,3 +594,119 @@ def test_writers_are_atomic(tmp_path, monkeypatch, s1002):
         P.write_csv(np.zeros(5), f)
     with pytest.raises(ValueError, match="units"):
         P.write_csv(s1002, f, units="inch")
+
+
+# --------------------------------------------------------------------------
+# the fast block readers against the line-by-line loop (issue 10)
+
+def _read_both(monkeypatch, path, reader):
+    """(fast, slow) result of ``reader(path)``: arrays or the error message;
+    slow with the fast path switched off (every file then goes through the
+    line loop that reads odd files and words every error)."""
+    out = []
+    for plain in (None, lambda text: False):
+        if plain is not None:
+            monkeypatch.setattr(P, "_plain_lines", plain)
+        try:
+            p = reader(path)
+            out.append((p.lateral.copy(), p.height.copy(), p.name))
+        except ValueError as exc:
+            out.append(str(exc))
+    monkeypatch.undo()
+    return out
+
+
+def _variants(s1002):
+    """(name, text, fast path expected) of SIMPACK and text files: the plain
+    ones the fast path reads and the odd ones it must leave to the loop."""
+    y = (s1002.lateral * 1e3).tolist()
+    z = (s1002.height * 1e3).tolist()
+    tab = [f"{a!r}\t{b!r}" for a, b in zip(y, z)]
+    head = ("! made by hand\n  header.begin\n    type = 1\n  header.end\n  spline.begin\n"
+            "    units.len.f = 1000\n    point.begin\n    ! y z\n")
+    tail = "    point.end\n  spline.end\n"
+    pr = [("plain.prw", head + "\n".join(tab) + "\n" + tail, True),
+          ("weights.prw", head + "\n".join(f"{r} 1.0" for r in tab) + "\n" + tail, True),
+          ("commas.prw", head + "\n".join(f"{a!r}, {b!r}" for a, b in zip(y, z)) + "\n" + tail,
+           True),
+          ("blank-end.prw", head + "\n".join(tab) + "\n\n  \n" + tail, True),
+          ("upper.prw", head.replace("point.begin", "POINT.BEGIN") + "\n".join(tab) + "\n"
+           + tail.replace("point.end", "Point.End"), False),
+          ("mixed-weights.prw", head + "\n".join(r + (" 1" if i % 2 else "")
+                                                 for i, r in enumerate(tab)) + "\n" + tail,
+           False),
+          ("comment-inside.prw", head + "\n".join(tab[:50]) + "\n ! note\n"
+           + "\n".join(tab[50:]) + "\n" + tail, False),
+          ("trailing-comment.prw", head + "\n".join(tab[:5]) + " ! w\n" + "\n".join(tab[5:])
+           + "\n" + tail, False),
+          ("crlf.prw", (head + "\n".join(tab) + "\n" + tail).replace("\n", "\r\n"), False),
+          ("two-blocks.prw", head + "\n".join(tab[:600]) + "\n" + tail.split("\n")[0]
+           + "\n    point.begin\n" + "\n".join(tab[600:]) + "\n" + tail, True),
+          ("bad-row.prw", head + "\n".join(tab[:9] + ["1 2 3 4"] + tab[9:]) + "\n" + tail,
+           False),
+          ("bad-number.prw", head + "\n".join(tab[:9] + ["1 2x"] + tab[9:]) + "\n" + tail,
+           False),
+          # float() reads 1_0 as 10 in both (the fast path parses with float())
+          ("underscore.prw", head + "\n".join(tab[:9] + ["1_0 2"] + tab[9:]) + "\n" + tail,
+           True),
+          ("no-end.prw", head + "\n".join(tab) + "\n", False),
+          ("nonascii.prw", head.replace("by hand", "von Hand, \u00e4") + "\n".join(tab) + "\n"
+           + tail, False)]
+    chead = "# made by hand\n# units: mm\nlateral_mm,height_mm\n"
+    rows = [f"{a!r},{b!r}" for a, b in zip(y, z)]
+    tx = [("plain.csv", chead + "\n".join(rows) + "\n", True),
+          ("no-newline.csv", chead + "\n".join(rows), True),
+          ("spaces.csv", chead + "\n".join(f" {a!r} , {b!r} " for a, b in zip(y, z)) + "\n",
+           True),
+          ("white.txt", "# units: mm\n" + "\n".join(tab) + "\n\n\n", True),
+          ("semicolons.csv", chead.replace(",", ";") + "\n".join(
+              f"{a!r};{b!r}".replace(".", ",") for a, b in zip(y, z)) + "\n", False),
+          ("late-units.csv", "lateral,height\n" + "\n".join(rows) + "\n# units: mm\n", False),
+          ("blank-inside.csv", chead + "\n".join(rows[:20]) + "\n\n" + "\n".join(rows[20:]),
+           False),
+          ("leading-comma.csv", chead + "\n".join(rows[:20] + [",1 2"] + rows[20:]), False),
+          ("empty-field.csv", chead + "\n".join(rows[:20] + ["1,,2"] + rows[20:]), False),
+          ("three.csv", chead + "\n".join(rows[:20] + ["1,2,3"] + rows[20:]), False),
+          ("mixed-sep.csv", chead + "\n".join(rows[:20] + ["1 2"] + rows[20:]), False),
+          ("crlf.csv", (chead + "\n".join(rows) + "\n").replace("\n", "\r\n"), False),
+          # read fast, then refused for its header's units as the loop does
+          ("units-conflict.csv", chead.replace("# units: mm", "# units: m") + "\n".join(rows),
+           True)]
+    return pr + tx
+
+
+def test_fast_readers_equal_the_line_loop(tmp_path, monkeypatch, s1002):
+    # Each file read twice: by the fast block reader where it applies and by
+    # the line loop alone; the same points (to the bit), names and errors.
+    # The plain files must take the fast path (else this compares the loop
+    # with itself), the odd ones must not.
+    for name, text, fast in _variants(s1002):
+        f = tmp_path / name
+        f.write_bytes(text.encode("utf-8"))
+        if name.endswith(".prw"):
+            took = P._simpack_fast_block(P._read_text(f)) is not None
+        else:
+            first = re.search(r"^[ \t]*-70[.,]0", text, re.M).start()
+            took = text.isascii() and "\r" not in text and \
+                P._text_rows(text[first:]) is not None
+        assert took == fast, name
+        a, b = _read_both(monkeypatch, f, P.read_wheel)
+        if isinstance(b, str):
+            assert a == b, name
+        else:
+            assert not isinstance(a, str), (name, a)
+            for u, v in zip(a, b):
+                np.testing.assert_array_equal(u, v, err_msg=name)
+    # the plain files hold S1002 itself (the synthetic fleet's files too)
+    w = P.read_wheel(tmp_path / "plain.prw")
+    np.testing.assert_array_equal(w.lateral, s1002.lateral * 1e3 * 1e-3)
+
+
+def test_fast_readers_on_a_synthetic_fleet(tmp_path, monkeypatch):
+    from wheelset import fleet
+    manifest = fleet.write_fleet(tmp_path, 6, seed=3)
+    for pair in fleet.read_manifest(manifest):
+        for f in (pair.left, pair.right):
+            a, b = _read_both(monkeypatch, f, P.read_wheel)
+            for u, v in zip(a, b):
+                np.testing.assert_array_equal(u, v)

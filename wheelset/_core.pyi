@@ -76,3 +76,11 @@ WS_AMP_LEVEL: int
 WS_TRAJ_EV_SINGULAR: int   # offsets of the domain events after the user events
 WS_TRAJ_EV_BSING: int
 WS_TRAJ_EV_FLANK: int
+
+# EN 15313 wheel dimensions in one pass (csrc/ws_dims.c)
+def wheel_dims(x: np.ndarray, f: np.ndarray, /) -> tuple[int, float, float, float, float, float]: ...
+WS_DIMS_ALL: int
+WS_DIMS_NOTAPING: int
+WS_DIMS_NOFLANGE: int
+WS_DIMS_NOSD: int
+WS_DIMS_NOQR: int

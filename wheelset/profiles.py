@@ -836,7 +836,85 @@ def _is_simpack(path, text):
     ext = os.path.splitext(os.fspath(path))[1].lower()
     if ext in (".prw", ".prr"):
         return True
+    # the regex needs one of these literal words: a plain substring test (memchr
+    # speed) spares a CSV file the line-by-line regex scan
+    if "header.begin" not in text and "spline.begin" not in text:
+        return False
     return re.search(r"^\s*(header|spline)\.begin\b", text, re.M) is not None
+
+
+# Fast reading of the numeric block (issue 10: a fleet reads thousands of
+# files, and a Python loop over each line held the GIL for most of the read).
+# The fast path takes a block only where it is sure to give what the line loop
+# gives: plain ASCII with "\n" line ends only (then str.splitlines and
+# str.strip see the same lines and blanks as the splits below) and every line
+# of the block exactly k numbers (checked by a sentinel token after each
+# line), parsed by float() as the loop does.  Anything else, and every error
+# with its message and line number, is the line loop's.
+_ODD_CHARS = "\r\x0b\x0c\x1c\x1d\x1e\x1f"
+_PT_BEGIN = re.compile(r"^[ \t]*point\.begin[ \t]*(?:![^\n]*)?$", re.M | re.I)
+_PT_END = re.compile(r"[ \t]*point\.end[ \t]*(?:![^\n]*)?$", re.M | re.I)
+
+
+def _plain_lines(text):
+    """Whether ``text`` is ASCII with "\n" the only line break (substring
+    tests: faster than a regex character class over the whole text)."""
+    return text.isascii() and not any(c in text for c in _ODD_CHARS)
+
+
+def _rows(block, sep, widths):
+    """The rows of ``block`` (lines ending in "\n") as an (n, k) array if every
+    line splits at ``sep`` (None: whitespace) into the same k in ``widths``
+    fields that float() reads, else None."""
+    if sep is None:
+        tokens = block.replace("\n", " ; ").split()
+    else:
+        tokens = block[:-1].replace("\n", sep + ";" + sep).split(sep) + [";"]
+    for k in widths:
+        marks = tokens[k::k + 1]
+        if len(tokens) == (k + 1) * len(marks) and marks.count(";") == len(marks):
+            del tokens[k::k + 1]
+            try:
+                vals = list(map(float, tokens))
+            except ValueError:
+                return None
+            if not vals:
+                return None
+            return np.array(vals, dtype=np.float64).reshape(-1, k)
+    return None
+
+
+def _simpack_fast_block(text):
+    """(start, end, points) of the first point block if the fast path reads it:
+    ``text[start:end]`` are its data lines, ``points`` their (y, z); else None."""
+    if not _plain_lines(text):
+        return None
+    m = _PT_BEGIN.search(text)
+    if m is None or m.end() >= len(text):
+        return None
+    # the end: the first "point.end" after it, which must be a whole line (a
+    # search for the line pattern through the block costs as much as reading it)
+    at = text.find("point.end", m.end())
+    if at < 0:
+        return None
+    e = _PT_END.match(text, text.rfind("\n", 0, at) + 1)
+    if e is None:
+        return None
+    start = m.end() + 1
+    # comment and blank lines at the block's head (the loop skips them)
+    while start < e.start():
+        nl = text.index("\n", start)
+        line = text[start:nl].strip()
+        if line and not line.startswith("!"):
+            break
+        start = nl + 1
+    block = text[start:e.start()].rstrip(" \t\n") + "\n"   # trailing blanks: skipped
+    if block == "\n":
+        return None
+    rows = _rows(block.replace(",", " "), None, (2, 3))
+    if rows is None:
+        return None
+    return start, e.start(), rows[:, :2]
 
 
 def _strip_bang(line):
@@ -846,8 +924,24 @@ def _strip_bang(line):
 def _parse_simpack(path, text):
     """(kind, y, z, settings, declared units or None, comment) of a SIMPACK file."""
     header, settings, points = {}, {}, []
-    block = None
-    for lineno, raw in enumerate(text.splitlines(), 1):
+    fast = _simpack_fast_block(text)
+    if fast is None:
+        _simpack_lines(path, enumerate(text.splitlines(), 1), header, settings, points)
+        first = np.empty((0, 2))
+    else:
+        start, end, first = fast
+        before = text[:start].splitlines()
+        state = _simpack_lines(path, enumerate(before, 1), header, settings, points)
+        _simpack_lines(path, enumerate(text[end:].splitlines(),
+                                       len(before) + text.count("\n", start, end) + 1),
+                       header, settings, points, state)
+    return _simpack_result(path, header, settings, first, points)
+
+
+def _simpack_lines(path, numbered, header, settings, points, block=None):
+    """The line loop of the SIMPACK reader over ``(lineno, line)`` pairs: fills
+    ``header``, ``settings`` and ``points``; returns the block it ends in."""
+    for lineno, raw in numbered:
         s = raw.strip()
         if not s or s.startswith("!"):
             continue
@@ -881,6 +975,12 @@ def _parse_simpack(path, text):
         if "=" in body and block in ("header", "spline"):
             key, value = (t.strip() for t in body.split("=", 1))
             (header if block == "header" else settings)[key.lower()] = value
+    return block
+
+
+def _simpack_result(path, header, settings, first, points):
+    """The SIMPACK reader's result from the header, the settings, the points
+    of the fast block (an (n, 2) array) and those of the line loop."""
     if "type" not in header:
         raise ValueError(f"{path}: no 'type' in the SIMPACK header (0 = rail, 1 = wheel)")
     try:
@@ -890,7 +990,7 @@ def _parse_simpack(path, text):
             from None
     if ptype not in (0, 1):
         raise ValueError(f"{path}: SIMPACK header type {ptype} is not 0 (rail) or 1 (wheel)")
-    if not points:
+    if not points and not len(first):
         raise ValueError(f"{path}: no points between point.begin and point.end")
 
     def num(key, default):
@@ -929,7 +1029,7 @@ def _parse_simpack(path, text):
                 bound_z=(num("bound.z.min", 1.0), num("bound.z.max", 0.0)),
                 mirror_y=num("mirror.y", 0.0) == 1.0, mirror_z=num("mirror.z", 0.0) == 1.0,
                 inversion=num("inversion", 0.0) == 1.0)
-    pts = np.array(points, dtype=np.float64)
+    pts = np.concatenate([first, np.array(points, dtype=np.float64).reshape(-1, 2)])
     comment = settings.get("comment", "").strip().strip("'\"").strip()
     return ("rail" if ptype == 0 else "wheel"), pts[:, 0], pts[:, 1], opts, \
         (declared.pop() if declared else None), comment
@@ -983,13 +1083,25 @@ def _split_fields(line):
     return line.split()
 
 
+def _text_rows(tail):
+    """The (n, 2) rows of a two-column file's tail (plain text from its first
+    row on) if every line is a row the line loop reads the same, else None."""
+    tail = tail.rstrip(" \t\n") + "\n"     # trailing blank lines: skipped by the loop
+    if ";" in tail:                           # decimal commas: the loop's
+        return None
+    return _rows(tail, "," if "," in tail else None, (2,))
+
+
 def _parse_text(path, text):
     """(y, z, declared units or None, declared kind or None) of a two-column file."""
     declared = {}        # unit -> where it was declared
     kind = None
     ys, zs = [], []
     header_seen = False
+    plain = _plain_lines(text)
+    pos = 0           # where the line starts in text (when plain)
     for lineno, raw in enumerate(text.splitlines(), 1):
+        here, pos = pos, pos + len(raw) + 1
         s = raw.strip()
         if not s:
             continue
@@ -1024,12 +1136,18 @@ def _parse_text(path, text):
         if len(vals) != 2:
             raise ValueError(f"{path}, line {lineno}: expected 2 columns (lateral, height), "
                              f"got {len(vals)}")
+        if plain and not ys:
+            # the first row: if every line from here on is a row, read them at once
+            rows = _text_rows(text[here:])
+            if rows is not None:
+                ys, zs = rows[:, 0], rows[:, 1]
+                break
         ys.append(vals[0])
         zs.append(vals[1])
     if len(declared) > 1:
         where = ", ".join(f"{u!r} in {w}" for u, w in sorted(declared.items()))
         raise ValueError(f"{path}: conflicting units declarations: {where}")
-    if not ys:
+    if not len(ys):
         raise ValueError(f"{path}: no points found")
     return np.array(ys), np.array(zs), (next(iter(declared)) if declared else None), kind
 
