@@ -126,17 +126,14 @@ def _monotone_run(u, z, name):
     inclining a near-vertical flank can make a rail profile double-valued (a
     1:20 flank inclined 1:20 is vertical), and the contact only needs the head."""
     top = int(np.argmax(z))
-
-    def ok(i, j):
-        du = u[j] - u[i]
-        return du > 1e-9 and abs(z[j] - z[i]) < MAX_RAIL_SLOPE * du
-
-    lo = top
-    while lo > 0 and ok(lo - 1, lo):
-        lo -= 1
-    hi = top
-    while hi < len(u) - 1 and ok(hi, hi + 1):
-        hi += 1
+    # ok[i]: the step from point i to i + 1 goes forward and is not too steep;
+    # the run extends from the top to the nearest bad step on either side
+    du = np.diff(u)
+    ok = (du > 1e-9) & (np.abs(np.diff(z)) < MAX_RAIL_SLOPE * du)
+    bad = np.flatnonzero(~ok[:top])
+    lo = int(bad[-1]) + 1 if bad.size else 0
+    bad = np.flatnonzero(~ok[top:])
+    hi = top + int(bad[0]) if bad.size else len(u) - 1
     if hi - lo + 1 < 5:
         raise ValueError(f"{name}: fewer than 5 points of the inclined rail head are a "
                          "function of the lateral coordinate")
