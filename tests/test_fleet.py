@@ -323,7 +323,7 @@ def test_cli_bad_input(args, words, capsys, tmp_path, monkeypatch):
 
 
 # -------------------------------------------------------------------- Dask
-def test_dask_local_cluster_equals_serial(synthetic):
+def test_dask_local_cluster_equals_serial(synthetic, monkeypatch):
     distributed = pytest.importorskip("distributed")
     folder, manifest, pairs, serial = synthetic
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
@@ -331,6 +331,12 @@ def test_dask_local_cluster_equals_serial(synthetic):
             distributed.Client(cluster) as client:
         assert len(client.scheduler_info()["workers"]) == 2
         rows_equal(fleet.evaluate(pairs, client=client), serial)
+        # several wheelsets per task (a fleet this small gets one each by default)
+        assert fleet._dask_batch_size(len(pairs), 2) == 1
+        assert fleet._dask_batch_size(10 ** 4, 2) == fleet.DASK_BATCH
+        monkeypatch.setattr(fleet, "_dask_batch_size", lambda n, w: 3)
+        rows_equal(fleet.evaluate(pairs, client=client), serial)
+        monkeypatch.undo()
         # the files' bytes travel with the tasks, and a scheduler address works too
         rows_equal(fleet.evaluate(pairs[:2], scheduler=cluster.scheduler_address,
                                   send_files=True),

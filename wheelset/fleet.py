@@ -657,34 +657,60 @@ def _run_threads(tasks, setup, handle, workers):
                     running[ex.submit(_evaluate_task, nxt, setup)] = nxt
 
 
-def _run_dask(tasks, setup, handle, client, lost):
+#: most wheelsets in one Dask task: a task costs the scheduler and the
+#: transport a few milliseconds, a wheelset about 40 ms of work, so batches of
+#: this size keep the overhead near 1 %; a batch is written when it returns, and
+#: a worker lost mid-batch loses only its batch (the rerun retries it)
+DASK_BATCH = 8
+
+
+def _evaluate_batch(tasks, setup):
+    """Several wheelsets in one Dask task: their ``(row, times)`` in order."""
+    return [_evaluate_task(task, setup) for task in tasks]
+
+
+def _dask_batch_size(ntasks, nworkers):
+    """DASK_BATCH, or less for a fleet too small to give every worker
+    four batches (so that no worker waits while another works a long batch)."""
+    return max(1, min(DASK_BATCH, ntasks // (4 * nworkers)))
+
+
+def _run_dask(tasks, setup, handle, client, lost, ntasks):
     from distributed import as_completed
     nworkers = max(1, sum(w.get("nthreads", 1) for w in
                           client.scheduler_info().get("workers", {}).values()))
-    window = 4 * nworkers
+    size = _dask_batch_size(ntasks, nworkers)
+    # two batches per worker thread in flight: one running, one queued behind it
+    window = 2 * nworkers
     it = iter(tasks)
+    # the rail and the options go to every worker once, not with each task
     setup_f = client.scatter(setup, broadcast=True)
     running = {}
 
-    def submit(task):
-        fut = client.submit(_evaluate_task, task, setup_f, pure=False)
-        running[fut.key] = task
+    def submit():
+        batch = [t for _, t in zip(range(size), it)]
+        if not batch:
+            return None
+        fut = client.submit(_evaluate_batch, batch, setup_f, pure=False)
+        running[fut.key] = batch
         return fut
 
-    first = [submit(t) for _, t in zip(range(window), it)]
+    first = [f for f in (submit() for _ in range(window)) if f is not None]
     ac = as_completed(first)
     for fut in ac:
-        task = running.pop(fut.key)
+        batch = running.pop(fut.key)
         try:
-            row, times = fut.result()
+            results = fut.result()
         except Exception as exc:     # a lost worker: not written, so a rerun retries it
-            lost.append((task, f"not evaluated: {type(exc).__name__}: {exc}"))
+            lost.extend((task, f"not evaluated: {type(exc).__name__}: {exc}")
+                        for task in batch)
         else:
-            handle(task, row, times)
+            for task, (row, times) in zip(batch, results):
+                handle(task, row, times)
         fut.release()
-        nxt = next(it, None)
+        nxt = submit()
         if nxt is not None:
-            ac.add(submit(nxt))
+            ac.add(nxt)
 
 
 def evaluate(pairs, rail="60E1", *, inclination=1 / 40, gauge=1.435, flange_back=1.360,
@@ -802,7 +828,7 @@ def _evaluate(pairs, setup, out, workers, client, send_files, progress, stats):
 
         try:
             if client is not None:
-                _run_dask(tasks(), setup, handle, client, lost)
+                _run_dask(tasks(), setup, handle, client, lost, len(todo))
             elif workers == 1:
                 _run_serial(tasks(), setup, handle)
             else:
