@@ -62,6 +62,7 @@ Synthetic fleets for tests, examples and benchmarks: :func:`write_fleet` and
 :func:`worn_s1002` (from :mod:`wheelset._fleetgen`).
 """
 import csv
+import functools
 import io
 import math
 import os
@@ -317,7 +318,11 @@ EXACT_AMPLITUDE = 0.003
 
 class _Clock:
     """Wall and CPU (this thread's) seconds per stage: CPU time shows the cost
-    of a stage when other work shares the cores."""
+    of a stage when other work shares the cores.  ``cpu_clock`` can be set to
+    ``time.process_time`` for a serial run, to count the threads a stage
+    starts itself (the long contact tables of the conicity are split)."""
+
+    cpu_clock = staticmethod(time.thread_time)
 
     def __init__(self):
         self.times = {}
@@ -327,7 +332,7 @@ class _Clock:
         self.stage = None
 
     def start(self, stage):
-        now, cpu = time.perf_counter(), time.thread_time()
+        now, cpu = time.perf_counter(), self.cpu_clock()
         if self.stage is not None:
             self.times[self.stage] += now - self.t
             self.times[self.stage + " cpu"] += cpu - self.c
@@ -352,6 +357,10 @@ def _evaluate_task(task, setup):
         ws = Wheelset.from_profiles(wheels[0], rail, R0=setup.R0,
                                     flange_back=setup.flange_back, gauge=setup.gauge,
                                     inclination=setup.inclination, wheel_right=wheels[1])
+        # each wheelset is one task of the fleet's pool, which already keeps
+        # the cores busy: its long contact tables (the conicity's) are not
+        # split over threads of their own, whose start-up holds the GIL
+        ws._table = functools.partial(type(ws)._table, ws, workers=1)
         clock.start("contact table")
         ymax = max(AMPLITUDES)
         n = int(round(2 * ymax / TABLE_DY)) + 1
