@@ -374,9 +374,12 @@ def _evaluate_task(task, setup):
     notes = []
     clock.start("exact")
     try:
-        row["wavelength_exact_3mm"] = float(ws.wavelength(EXACT_AMPLITUDE))
-        row["tan_gamma_e_exact_3mm"] = float(ws.equivalent_conicity(EXACT_AMPLITUDE,
-                                                                    method="exact"))
+        lam = np.asarray(ws.wavelength(EXACT_AMPLITUDE))
+        row["wavelength_exact_3mm"] = float(lam)
+        # equivalent_conicity(method="exact")'s (2 pi / lambda)^2 r0 e0 on this
+        # wavelength, the same operations: calling it would integrate the orbit
+        # a second time (a fifth of a wheelset's CPU); test_fleet checks equality
+        row["tan_gamma_e_exact_3mm"] = float((2 * math.pi / lam) ** 2 * ws.r0 * ws.e0)
     except ValueError as exc:
         notes.append(f"exact 3 mm: {exc}")
     clock.start("dimensions")

@@ -369,7 +369,6 @@ class Profile:
         return type(self)._trusted(-self.lateral[::-1], self.height[::-1], name, self.source)
 
 
-
 class Wheel(Profile):
     """A wheel profile in the wheel's own profile plane.
 
@@ -381,7 +380,9 @@ class Wheel(Profile):
 
     Parameters are those of :class:`Profile`.  The dimensions of EN 15313
     (:meth:`flange_height`, :meth:`flange_thickness`, :meth:`qr`) are measured
-    on the natural cubic spline through the points.
+    on the natural cubic spline through the points, all three in one pass of
+    the C core (``csrc/ws_dims.c``, without the GIL) the first time one is
+    asked for.
     """
 
     kind = "wheel"
