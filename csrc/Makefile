@@ -7,7 +7,7 @@ CORE = ws_geometry.c ws_field.c ws_orbit.c ws_roots.c ws_ode.c ws_traj.c ws_peri
        ws_spline.c ws_profile.c ws_yaw.c ws_dims.c
 BUILD ?= ./build
 
-all: $(BUILD)/t_wheelset $(BUILD)/t_ode $(BUILD)/t_profile $(BUILD)/t_yaw
+all: $(BUILD)/t_wheelset $(BUILD)/t_ode $(BUILD)/t_profile $(BUILD)/t_yaw $(BUILD)/t_dims
 
 $(BUILD):
 	mkdir -p $(BUILD)
@@ -24,6 +24,9 @@ $(BUILD)/t_profile: t_profile.c $(CORE) $(wildcard *.h) | $(BUILD)
 $(BUILD)/t_yaw: t_yaw.c $(CORE) $(wildcard *.h) | $(BUILD)
 	$(CC) $(CFLAGS) -o $@ t_yaw.c $(CORE) $(LDLIBS)
 
+$(BUILD)/t_dims: t_dims.c ws_dims.c ws_dims.h ws_status.h | $(BUILD)
+	$(CC) $(CFLAGS) -o $@ t_dims.c ws_dims.c $(LDLIBS)
+
 $(BUILD)/bench_wheelset: bench_wheelset.c $(CORE) $(wildcard *.h) | $(BUILD)
 	$(CC) $(CFLAGS) -o $@ bench_wheelset.c $(CORE) $(LDLIBS)
 
@@ -32,6 +35,7 @@ check: all
 	$(BUILD)/t_wheelset
 	$(BUILD)/t_profile
 	$(BUILD)/t_yaw
+	$(BUILD)/t_dims
 
 bench: $(BUILD)/bench_wheelset
 	$(BUILD)/bench_wheelset

@@ -74,6 +74,18 @@ static double seval(const nspline *s, double t)
 
 static double sgn(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 
+/* the root in a sign-change bracket [a, b] (fa = spline(a) - level), to the
+   bracket's width / 2^BISECT_STEPS */
+static double bisect(const nspline *s, double level, double a, double b, double fa)
+{
+    int it;
+    for (it = 0; it < BISECT_STEPS; it++) {
+        double c = 0.5 * (a + b), fc = seval(s, c) - level;
+        if (sgn(fc) == sgn(fa)) { a = c; fa = fc; } else b = c;
+    }
+    return 0.5 * (a + b);
+}
+
 /*
  * The first lateral in [lo, hi] where the spline equals level: the interval
  * is cut at the knots and each piece into quarters (so that a cubic's up to
@@ -83,45 +95,24 @@ static double sgn(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 static int first_crossing(const nspline *s, double level, double lo, double hi, double *root)
 {
     static const double frac[4] = {0.0, 0.25, 0.5, 0.75};
-    int j = 0, q, it;
+    int j = 0, q, have_prev = 0;
     double g0 = lo, prev_t = 0.0, prev_f = 0.0;
-    int have_prev = 0;
     while (j < s->n && !(s->x[j] > lo)) j++;
     for (;;) {
-        /* the next grid point after g0: a knot strictly inside (lo, hi), or hi */
+        /* the next grid point after g0: a knot strictly inside (lo, hi), or hi;
+           after the last piece, hi itself is the grid's last point */
         int last = !(j < s->n && s->x[j] < hi);
         double g1 = last ? hi : s->x[j], dg = g1 - g0;
-        for (q = 0; q < 4; q++) {
-            double t = g0 + dg * frac[q], ft = seval(s, t) - level;
+        for (q = 0; q < (last ? 5 : 4); q++) {
+            double t = q < 4 ? g0 + dg * frac[q] : hi, ft = seval(s, t) - level;
             if (ft == 0.0) { *root = t; return 0; }
-            if (have_prev && prev_f * ft < 0.0) goto bisect;
-            prev_t = t; prev_f = ft; have_prev = 1;
-            continue;
-        bisect:
-            {
-                double a = prev_t, b = t, fa = prev_f;
-                for (it = 0; it < BISECT_STEPS; it++) {
-                    double c = 0.5 * (a + b), fc = seval(s, c) - level;
-                    if (sgn(fc) == sgn(fa)) { a = c; fa = fc; } else b = c;
-                }
-                *root = 0.5 * (a + b);
-                return 0;
-            }
-        }
-        if (last) {
-            double ft = seval(s, hi) - level;
-            if (ft == 0.0) { *root = hi; return 0; }
             if (have_prev && prev_f * ft < 0.0) {
-                double a = prev_t, b = hi, fa = prev_f;
-                for (it = 0; it < BISECT_STEPS; it++) {
-                    double c = 0.5 * (a + b), fc = seval(s, c) - level;
-                    if (sgn(fc) == sgn(fa)) { a = c; fa = fc; } else b = c;
-                }
-                *root = 0.5 * (a + b);
+                *root = bisect(s, level, prev_t, t, prev_f);
                 return 0;
             }
-            return 1;
+            prev_t = t; prev_f = ft; have_prev = 1;
         }
+        if (last) return 1;
         g0 = g1;
         j++;
     }
