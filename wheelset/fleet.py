@@ -8,9 +8,12 @@ wheels' EN 15313 dimensions.  ``python -m wheelset fleet`` is the same from
 the command line.
 
 Scale: threads on all cores by default (the C core releases the GIL in the
-contact table and the conicity), or a Dask cluster (``client=`` /
-``--scheduler``).  Every wheelset is computed by the same function on the same
-inputs whatever runs it, so the results do not depend on the scheduler.
+contact tables, the conicity, the exact wavelength and the wheel dimensions;
+what holds it, mostly the parsing of the files' numbers, is about a seventh of
+a wheelset's CPU time), or a Dask cluster (``client=`` / ``--scheduler``), in
+tasks of up to :data:`DASK_BATCH` wheelsets.  Every wheelset is computed by
+the same function on the same inputs whatever runs it, so the results do not
+depend on the scheduler.
 
 Files: results are appended to ``out`` as they come, one complete CSV line per
 ``write``, ``fsync``-ed at least twice a second and at the end, so a killed run
