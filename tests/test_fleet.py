@@ -361,3 +361,29 @@ def test_cone_wheels_exact_columns_and_notes():
     for d in ("flange_height", "flange_thickness", "qr"):
         assert math.isnan(r[f"{d}_left"]) and math.isnan(r[f"{d}_right"])
         assert f"{d}_left: no flange found" in r["note"]
+
+
+def test_rows_do_not_depend_on_the_core_count(synthetic, monkeypatch):
+    """A wheelset's contact tables are computed in one piece in a fleet: split
+    over threads (as ProfileWheelset does for long tables on its own, one
+    piece per core), the branch the contact search starts from at each piece
+    changes delta_r near the jumps in the last digits, and the rows of a
+    cluster whose machines have other core counts would differ."""
+    folder, manifest, pairs, serial = synthetic
+    for cores in (1, 3, 8):
+        monkeypatch.setattr(os, "cpu_count", lambda: cores)
+        rows_equal(fleet.evaluate(pairs, workers=1), serial)
+    monkeypatch.undo()
+    # the split itself does change the conicity of these wheelsets: the test
+    # above could fail
+    p = pairs[0]
+    ws = wheelset.Wheelset.from_profiles(profiles.read_wheel(p.left), profiles.rail_60e1(),
+                                         wheel_right=profiles.read_wheel(p.right))
+    tabs = {}
+    for cores in (1, 8):
+        monkeypatch.setattr(os, "cpu_count", lambda: cores)
+        tabs[cores] = ws.equivalent_conicity(np.array(fleet.AMPLITUDES))
+    assert not np.array_equal(tabs[1], tabs[8])
+    (r,) = records(head(serial, 1))
+    np.testing.assert_array_equal([r[f"tan_gamma_e_{round(a * 1e3)}mm"]
+                                   for a in fleet.AMPLITUDES], tabs[1])
