@@ -32,34 +32,39 @@ static int finite_n(const double *x, int n)
 /* Shared trigonometry of one (psi, theta), with the domain checks that every
    field function needs. */
 typedef struct {
-    double cp, sp, ct, st, q, s2, C;
+    double cp, sp, ct, st, q, s2, C, icp;
 } ws_trig;
 
-static int trig(const ws_geometry *g, double psi, double theta, ws_trig *w)
+/* inline: with the integrator calling the rates 12 times a step, the call
+   and the reload of w cost as much as the arithmetic.  The latency chain of
+   a stage is the point: 1 / cos psi and the square root of
+   s2 = cos^2 psi (1 - h^2 tan^2 psi) both start from the sine and cosine
+   and run side by side, instead of one division feeding the root. */
+static inline int trig(const ws_geometry *g, double psi, double theta, ws_trig *w)
 {
-    double ht;
     if (!isfinite(psi) || !isfinite(theta)) return WS_ENONFINITE;
     if (!(fabs(psi) < 0.5 * M_PI)) return WS_EDOMAIN;
     w->cp = cos(psi); w->sp = sin(psi); w->ct = cos(theta); w->st = sin(theta);
     if (!(w->cp > 0.0)) return WS_EDOMAIN;
-    ht = g->h * w->sp / w->cp;
-    if (!(fabs(ht) < 1.0)) return WS_EDOMAIN;
-    w->q = sqrt((1.0 - ht) * (1.0 + ht));
-    /* cos^2 psi (1 - h^2 tan^2 psi), written so it keeps its digits near 0 */
+    /* written as a product so it keeps its digits near the singular line;
+       with cos psi > 0 it is positive exactly where |h tan psi| < 1 */
     w->s2 = (w->cp - g->h * w->sp) * (w->cp + g->h * w->sp);
-    w->C = ws__C(g, w->cp, w->ct);
+    if (!(w->s2 > 0.0)) return WS_EDOMAIN;
+    w->icp = 1.0 / w->cp;
+    w->q = sqrt(w->s2) * w->icp;          /* sqrt(1 - h^2 tan^2 psi) */
+    w->C = (w->ct * w->cp - g->l) * (w->icp * w->icp);
     return WS_OK;
 }
 
 /* B without the factor v: B(psi, theta) / v of (43), with the erratum's
    factor sqrt(1 - h^2 tan^2 psi) / cos psi.  [1/m] */
-static int b_unit(const ws_geometry *g, const ws_trig *w, double *b)
+static inline int b_unit(const ws_geometry *g, const ws_trig *w, double *b)
 {
     double den = ws__bden(g, w->C, w->st, w->q * w->q);
     /* Beyond den = 0 the contact conditions have no solution with rolling
        (B changes sign through infinity): the model ends there. */
     if (!(den > 0.0)) return WS_ESINGULAR;
-    *b = g->h / g->d * (w->q / w->cp) / den;
+    *b = g->h / g->d * (w->q * w->icp) / den;
     if (!isfinite(*b)) return WS_ESINGULAR;
     return WS_OK;
 }
@@ -172,7 +177,7 @@ int ws_position_rate(const ws_geometry *g, double psi, double theta, double v,
     double r[3], h = g->h, H2 = 1.0 + h * h, W, Wp, Wt, qp, yp, yt, zp, zt;
     int st = ws_rates(g, psi, theta, v, r);
     if (st) return st;
-    trig(g, psi, theta, &w);
+    if ((st = trig(g, psi, theta, &w))) return st;
     W = (w.ct * w.cp - g->l) * H2 - g->k * h * h;
     Wp = -w.ct * w.sp * H2;
     Wt = -w.st * w.cp * H2;

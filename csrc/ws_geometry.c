@@ -201,7 +201,7 @@ static void axial(const ws_geometry *g, double cp, double sp, double ct, double 
 {
     double h = g->h, Rp = g->R + g->r * sqrt(1.0 + h * h);
     double diff = 2.0 * (g->d * ct - h * Rp * sp * (sp / cp)) / (cp * q * q)
-                  - 2.0 * g->r * sin(g->alpha);
+                  - 2.0 * g->l * g->d;       /* 2 r sin(alpha), by (27) */
     double sum = -2.0 * g->d * st / (h * q);
     chi[0] = 0.5 * (sum + diff);
     chi[1] = 0.5 * (sum - diff);
@@ -221,11 +221,15 @@ static void axial(const ws_geometry *g, double cp, double sp, double ct, double 
  */
 int ws_domain(const ws_geometry *g, double psi, double theta, double m[3])
 {
-    double q, chi[2], cp, sp, ct, st, r0, r1, den0;
-    int s = qfactor(g, psi, &q);
-    if (s) return s;
-    if (!isfinite(theta)) return WS_ENONFINITE;
+    double q, chi[2], cp, sp, ct, st, r0, r1, den0, s2;
+    /* qfactor's checks from one sine and cosine (no tangent): the
+       integrator calls this at every step */
+    if (!isfinite(psi) || !isfinite(theta)) return WS_ENONFINITE;
+    if (!(fabs(psi) < 0.5 * M_PI)) return WS_EDOMAIN;
     cp = cos(psi); sp = sin(psi); ct = cos(theta); st = sin(theta);
+    s2 = (cp - g->h * sp) * (cp + g->h * sp);
+    if (!(cp > 0.0) || !(s2 > 0.0)) return WS_EDOMAIN;
+    q = sqrt(s2) / cp;
     axial(g, cp, sp, ct, st, q, chi);
     den0 = ws__bden(g, 1.0 - g->l, 0.0, 1.0);
     m[0] = q * q;

@@ -148,6 +148,11 @@ static const double ws_D[4][16] = {
 /* Internal helpers                                                    */
 /* ------------------------------------------------------------------ */
 
+/* min and max for the step controller's non-NaN values: fmin and fmax
+   are library calls here (their NaN rules), five of them a step */
+static inline double ws__min(double a, double b) { return a < b ? a : b; }
+static inline double ws__max(double a, double b) { return a > b ? a : b; }
+
 /* Map a user callback's nonzero return onto a ws error code. */
 static int ws__cbstat(int rc)
 {
@@ -402,14 +407,23 @@ int ws_ode_step(ws_ode_state *s, const ws_ode_problem *p)
         s->nstep++;
 
         for (i = 0; i < n; i++) s->k[0][i] = s->f[i];
-        for (st = 1; st < 12; st++) {
+        /* the stages skip the tableau's zeros (a[i][1], a[i][2] vanish from
+           stage 5 on, b[1..4] too): a third of the step's arithmetic, with
+           the remaining terms summed in the order of the full sums, so the
+           results are those of the dense loops bit for bit */
+        rc = WS_OK;
+        for (st = 1; st < 12 && rc == WS_OK; st++) {
+            const double *a = ws_A[st];
             for (i = 0; i < n; i++) {
-                double acc = 0.0;
-                for (j = 0; j < st; j++) acc += ws_A[st][j] * s->k[j][i];
+                double acc = a[0] * s->k[0][i];
+                if (st < 5) {
+                    for (j = 1; j < st; j++) acc += a[j] * s->k[j][i];
+                } else {
+                    for (j = 3; j < st; j++) acc += a[j] * s->k[j][i];
+                }
                 yt[i] = s->y[i] + h * acc;
             }
             rc = ws__f(s, p, s->t + ws_C[st] * h, yt, s->k[st]);
-            if (rc) break;
         }
         if (rc) {
             if (ws__shrink(s, p, rc, h)) continue;
@@ -418,8 +432,8 @@ int ws_ode_step(ws_ode_state *s, const ws_ode_problem *p)
         /* the increment sum b_j k_j (dop853's k4) is needed again by the
            3rd order estimator */
         for (i = 0; i < n; i++) {
-            double acc = 0.0;
-            for (j = 0; j < 12; j++) acc += ws_A[12][j] * s->k[j][i];
+            double acc = ws_A[12][0] * s->k[0][i];
+            for (j = 5; j < 12; j++) acc += ws_A[12][j] * s->k[j][i];
             s->inc[i] = acc;
             ynew[i] = s->y[i] + h * acc;
         }
@@ -430,11 +444,11 @@ int ws_ode_step(ws_ode_state *s, const ws_ode_problem *p)
         } else {
             err5 = err3 = 0.0;
             for (i = 0; i < n; i++) {
-                sk = p->atol[i] + p->rtol[i] * fmax(fabs(s->y[i]), fabs(ynew[i]));
+                sk = p->atol[i] + p->rtol[i] * ws__max(fabs(s->y[i]), fabs(ynew[i]));
                 e3 = s->inc[i] - ws_BHH1 * s->k[0][i]
                      - ws_BHH2 * s->k[8][i] - ws_BHH3 * s->k[11][i];
-                e5 = 0.0;
-                for (j = 0; j < 12; j++) e5 += ws_E5[j] * s->k[j][i];
+                e5 = ws_E5[0] * s->k[0][i];
+                for (j = 5; j < 12; j++) e5 += ws_E5[j] * s->k[j][i];
                 err3 += (e3 / sk) * (e3 / sk);
                 err5 += (e5 / sk) * (e5 / sk);
             }
@@ -450,15 +464,15 @@ int ws_ode_step(ws_ode_state *s, const ws_ode_problem *p)
                noticeable part of a step of this small system */
             fac11 = WS_BETA == 0.0 ? sqrt(sqrt(sqrt(err))) : pow(err, WS_EXPO1);
             fac = WS_BETA == 0.0 ? fac11 : fac11 / pow(s->facold, WS_BETA);
-            fac = fmax(1.0 / WS_FAC2, fmin(1.0 / WS_FAC1, fac / WS_SAFE));
+            fac = ws__max(1.0 / WS_FAC2, ws__min(1.0 / WS_FAC1, fac / WS_SAFE));
             hnew = h / fac;
             if (err > 1.0) {
-                s->h = h / fmin(1.0 / WS_FAC1, fac11 / WS_SAFE);
+                s->h = h / ws__min(1.0 / WS_FAC1, fac11 / WS_SAFE);
                 s->reject = 1;
                 s->nreject++;
                 continue;
             }
-            s->facold = fmax(err, 1.0e-4);
+            s->facold = ws__max(err, 1.0e-4);
         }
 
         /* accepted */
@@ -486,7 +500,7 @@ int ws_ode_step(ws_ode_state *s, const ws_ode_problem *p)
 
         if (!fixed) {
             if (fabs(hnew) > hmax) hnew = s->dir * hmax;
-            if (s->reject) hnew = s->dir * fmin(fabs(hnew), fabs(h));
+            if (s->reject) hnew = s->dir * ws__min(fabs(hnew), fabs(h));
             s->reject = 0;
         }
         s->h = hnew;

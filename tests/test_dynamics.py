@@ -395,7 +395,9 @@ def test_pseudo_time_reaches_singular_line():
     assert tr.status < 0
     assert "singular line" in tr.message
     assert len(tr.t) > 1 and np.all(np.isfinite(tr.psi)) and np.all(np.isfinite(tr.t))
-    assert 1 - (g.h * math.tan(tr.psi[-1])) ** 2 < 1e-6
+    # the run ends at the margin (1e-6) of the singular line, located to the
+    # root finder's tolerance on either side of it
+    assert abs(1 - (g.h * math.tan(tr.psi[-1])) ** 2 - 1e-6) < 1e-12
     assert abs(tr.psi[-1]) < g.psi_singular
     # backward as well
     tb = g.simulate(0.5, 0.6, (0, -100.0), V, time="pseudo")

@@ -371,6 +371,30 @@ static PyObject *copy_rows(const void *src, long rows, int width, int is_int)
  * exactly the computed size with the status.  An interrupt discards
  * everything and raises KeyboardInterrupt.
  */
+/*
+ * The samples Y[m][n] of a trajectory that lie inside the model (its first
+ * m_in of them: the domain events watch the step ends, a sample of the
+ * dense output between them may be outside), with the centre's y, z at
+ * those (NaN beyond).  No Python: runs without the GIL.
+ */
+static long samples_inside(const ws_geometry *g, int pseudo, int n, const double *Y, long m,
+                           double *py, double *pz)
+{
+    long j, m_in = m;
+    for (j = 0; j < m; j++) {
+        double dm[3];
+        int ds = ws_domain(g, Y[j * n], Y[j * n + 1], dm);
+        if (ds < 0 || !(dm[0] > 0.0) || (!pseudo && (!(dm[1] > 0.0) || !(dm[2] > 0.0)))) {
+            m_in = j;
+            break;
+        }
+        if (ws_position(g, Y[j * n], Y[j * n + 1], &py[j], &pz[j]) < 0)
+            py[j] = pz[j] = NAN;
+    }
+    for (j = m_in; j < m; j++) py[j] = pz[j] = NAN;
+    return m_in;
+}
+
 static PyObject *py_simulate(PyObject *self, PyObject *args)
 {
     double alpha, d0, R0, r, y0[4] = {0, 0, 0, 0}, t0, t1, rtol[4], atol[4], max_step, margin;
@@ -509,19 +533,8 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
         py = (double *)PyArray_DATA((PyArrayObject *)o_py);
         pz = (double *)PyArray_DATA((PyArrayObject *)o_pz);
         pe = (double *)PyArray_DATA((PyArrayObject *)o_pe);
-        n_inside = m;
         Py_BEGIN_ALLOW_THREADS
-        for (j = 0; j < m; j++) {
-            double dm[3];
-            int ds = ws_domain(&tr.g, Y[j * n], Y[j * n + 1], dm);
-            if (ds < 0 || !(dm[0] > 0.0) || (!pseudo && (!(dm[1] > 0.0) || !(dm[2] > 0.0)))) {
-                n_inside = j;
-                break;
-            }
-            if (ws_position(&tr.g, Y[j * n], Y[j * n + 1], &py[j], &pz[j]) < 0)
-                py[j] = pz[j] = NAN;
-        }
-        for (j = n_inside; j < m; j++) py[j] = pz[j] = NAN;
+        n_inside = samples_inside(&tr.g, pseudo, n, Y, m, py, pz);
         for (j = 0; j < out.n_ev; j++) {
             double zz;
             if (ws_position(&tr.g, YE[j * n], YE[j * n + 1], &pe[j], &zz) < 0) pe[j] = NAN;
@@ -610,13 +623,15 @@ done:
 /*
  * simulate_many(params, y0s (m, 3), t0, t1, v, x0, pseudo, rtol[4], atol[4], max_step,
  *               max_steps, margin, t_eval (k,), method, first, step, y_out (m, k, n),
- *               info (m, 6), cancel (1,) int64) -> None
+ *               yz_out (m, 2, k), info (m, 7), cancel (1,) int64) -> None
  * The rows first, first + step, ... of a batch of trajectories from the
  * starts y0s, all sampled at t_eval, run one after the other by
  * ws_traj_simulate without the GIL (the same path as simulate, so each row
  * equals the single run bit for bit).  Several threads may call this on
  * disjoint rows of the same arrays.  info[i] = (samples filled, status,
- * nfev, period or 0, 1 if periodic, index of the last event or -1).  The thread that holds the main
+ * nfev, period or 0, 1 if periodic, index of the last event or -1, samples
+ * inside the model); yz_out the centre's y, z at the samples inside (NaN
+ * beyond), computed on the row's thread like the samples themselves.  The thread that holds the main
  * interpreter's signal handling sets cancel[0] on an interrupt; every
  * thread stops at its next tick once cancel[0] is set.
  */
@@ -648,8 +663,8 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     long max_steps;
     Py_ssize_t first, step, m, k, i;
     int pseudo, method, n;
-    PyObject *y0_obj, *te_obj, *yo_obj, *info_obj, *cancel_obj;
-    PyArrayObject *y0s = NULL, *te = NULL, *yo = NULL, *info = NULL, *cancel = NULL;
+    PyObject *y0_obj, *te_obj, *yo_obj, *yz_obj, *info_obj, *cancel_obj;
+    PyArrayObject *y0s = NULL, *te = NULL, *yo = NULL, *yz = NULL, *info = NULL, *cancel = NULL;
     PyObject *res = NULL;
     ws_traj tr;
     ws_ode_output out;
@@ -660,11 +675,11 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     (void)self;
     memset(&tr, 0, sizeof tr);
     memset(&out, 0, sizeof out);
-    if (!PyArg_ParseTuple(args, "(dddd)Oddddp(dddd)(dddd)dldOinnOOO", &alpha, &d0, &R0, &r,
+    if (!PyArg_ParseTuple(args, "(dddd)Oddddp(dddd)(dddd)dldOinnOOOO", &alpha, &d0, &R0, &r,
                           &y0_obj, &t0, &t1, &v, &x0, &pseudo, &rtol[0], &rtol[1], &rtol[2],
                           &rtol[3], &atol[0], &atol[1], &atol[2], &atol[3], &max_step,
                           &max_steps, &margin, &te_obj, &method, &first, &step, &yo_obj,
-                          &info_obj, &cancel_obj))
+                          &yz_obj, &info_obj, &cancel_obj))
         return NULL;
     if (ws_geometry_init(&tr.g, alpha, d0, R0, r) != WS_OK) {
         PyErr_SetString(PyExc_ValueError, "geometry out of range");
@@ -675,20 +690,24 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     y0s = (PyArrayObject *)PyArray_FROMANY(y0_obj, NPY_DOUBLE, 2, 2, NPY_ARRAY_IN_ARRAY);
     te = (PyArrayObject *)PyArray_FROMANY(te_obj, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
     if (y0s == NULL || te == NULL) goto done;
-    if (!PyArray_Check(yo_obj) || !PyArray_Check(info_obj) || !PyArray_Check(cancel_obj)) {
-        PyErr_SetString(PyExc_TypeError, "y_out, info and cancel must be arrays");
+    if (!PyArray_Check(yo_obj) || !PyArray_Check(yz_obj) || !PyArray_Check(info_obj)
+        || !PyArray_Check(cancel_obj)) {
+        PyErr_SetString(PyExc_TypeError, "y_out, yz_out, info and cancel must be arrays");
         goto done;
     }
-    yo = (PyArrayObject *)yo_obj; info = (PyArrayObject *)info_obj;
+    yo = (PyArrayObject *)yo_obj; yz = (PyArrayObject *)yz_obj; info = (PyArrayObject *)info_obj;
     cancel = (PyArrayObject *)cancel_obj;
     m = PyArray_DIM(y0s, 0);
     k = PyArray_DIM(te, 0);
     if (PyArray_DIM(y0s, 1) != 3 || PyArray_TYPE(yo) != NPY_DOUBLE || PyArray_NDIM(yo) != 3
         || !PyArray_IS_C_CONTIGUOUS(yo) || PyArray_DIM(yo, 0) != m || PyArray_DIM(yo, 1) != k
-        || PyArray_DIM(yo, 2) != n || PyArray_TYPE(info) != NPY_DOUBLE || PyArray_NDIM(info) != 2
-        || !PyArray_IS_C_CONTIGUOUS(info) || PyArray_DIM(info, 0) != m || PyArray_DIM(info, 1) != 6
+        || PyArray_DIM(yo, 2) != n || PyArray_TYPE(yz) != NPY_DOUBLE || PyArray_NDIM(yz) != 3
+        || !PyArray_IS_C_CONTIGUOUS(yz) || PyArray_DIM(yz, 0) != m || PyArray_DIM(yz, 1) != 2
+        || PyArray_DIM(yz, 2) != k || PyArray_TYPE(info) != NPY_DOUBLE || PyArray_NDIM(info) != 2
+        || !PyArray_IS_C_CONTIGUOUS(info) || PyArray_DIM(info, 0) != m || PyArray_DIM(info, 1) != 7
         || PyArray_TYPE(cancel) != NPY_INT64 || PyArray_SIZE(cancel) < 1
-        || !PyArray_ISWRITEABLE(yo) || !PyArray_ISWRITEABLE(info) || first < 0 || step < 1) {
+        || !PyArray_ISWRITEABLE(yo) || !PyArray_ISWRITEABLE(yz) || !PyArray_ISWRITEABLE(info)
+        || first < 0 || step < 1) {
         PyErr_SetString(PyExc_ValueError, "simulate_many: arrays of the wrong shape or type");
         goto done;
     }
@@ -704,6 +723,7 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     {
         const double *Y0 = (const double *)PyArray_DATA(y0s), *T = (const double *)PyArray_DATA(te);
         double *YO = (double *)PyArray_DATA(yo), *INF = (double *)PyArray_DATA(info);
+        double *YZ = (double *)PyArray_DATA(yz);
         mc.save = PyEval_SaveThread();
         for (i = first; i < m && !*mc.cancel; i += step) {
             double y0[4], per = 0.0, shift[WS_ODE_NMAX];
@@ -720,12 +740,20 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
                              &used, &per, shift);
             if (out.dense != NULL) { dbuf = out.dense; dcap = out.cap_dense; }
             tev = out.t_ev; yev = out.y_ev; wev = out.which_ev; ecap = out.cap_ev;
-            INF[6 * i] = (double)out.n_eval_done;
-            INF[6 * i + 1] = (double)out.status;
-            INF[6 * i + 2] = (double)out.nfev;
-            INF[6 * i + 3] = per;
-            INF[6 * i + 4] = used == WS_METHOD_PERIODIC;
-            INF[6 * i + 5] = out.n_ev > 0 ? (double)out.which_ev[out.n_ev - 1] : -1.0;
+            INF[7 * i] = (double)out.n_eval_done;
+            INF[7 * i + 1] = (double)out.status;
+            INF[7 * i + 2] = (double)out.nfev;
+            INF[7 * i + 3] = per;
+            INF[7 * i + 4] = used == WS_METHOD_PERIODIC;
+            INF[7 * i + 5] = out.n_ev > 0 ? (double)out.which_ev[out.n_ev - 1] : -1.0;
+            {
+                /* row i of yz_out: y at [i, 0, :], z at [i, 1, :] */
+                double *row = YZ + i * k * 2, *py = row, *pz = row + k;
+                long j, m_in = samples_inside(&tr.g, pseudo, n, YO + i * k * n,
+                                              out.n_eval_done, py, pz);
+                INF[7 * i + 6] = (double)m_in;
+                for (j = out.n_eval_done; j < k; j++) py[j] = pz[j] = NAN;
+            }
         }
         PyEval_RestoreThread(mc.save);
     }

@@ -526,14 +526,17 @@ class Dynamics:
         if not 0.0 < margin < 0.5:
             raise ValueError(f"margin must be in (0, 0.5), got {margin}")
         psi_a, theta_a = starts[0][0], starts[1][0]
-        if np.any(np.abs(psi_a) >= self._g.psi_singular):
+        # a float start is compared without NumPy (a scalar call's fast path)
+        if (abs(psi_a) >= self._g.psi_singular if not batch
+                else np.any(np.abs(psi_a) >= self._g.psi_singular)):
             bad = float(np.max(np.abs(psi_a)))
             raise ValueError(f"psi0 must satisfy |h tan psi0| < 1, i.e. |psi0| < "
                              f"{self._g.psi_singular:.6g} rad, got {bad}")
         if batch:
             self._check_starts(psi_a, theta_a, v, time)
         if t_eval is not None:
-            t_eval = as_float_array(t_eval, "t_eval")
+            if not (type(t_eval) is np.ndarray and t_eval.dtype == np.float64):
+                t_eval = as_float_array(t_eval, "t_eval")
             if t_eval.ndim != 1:
                 raise ValueError("t_eval must be one-dimensional")
             if batch:
@@ -553,7 +556,7 @@ class Dynamics:
                                         _METHODS[method], workers)
         if workers is not None:
             raise ValueError("workers applies to a batch (arrays of starts) only")
-        specs, names = _parse_events(events)
+        specs, names = _parse_events(events) if events is not None else ([], [])
         try:
             r = _core.simulate(self._p, (psi0, theta0, phi0), t0, t1, v, x0, pseudo,
                                tuple(rtol), tuple(atol), max_step, int(max_steps), margin, t_eval,
@@ -602,20 +605,21 @@ class Dynamics:
         workers = int(min(workers, max(m, 1)))
         y0s = np.ascontiguousarray(np.stack([psi0, theta0, np.full(m, phi0)], axis=1))
         Y = np.full((m, k, n), np.nan)
-        info = np.zeros((m, 6))
+        YZ = np.empty((m, 2, k))
+        info = np.zeros((m, 7))
         cancel = np.zeros(1, dtype=np.int64)
         args = (self._p, y0s, t0, t1, v, x0, pseudo, tuple(rtol), tuple(atol), max_step,
                 int(max_steps), margin, t_eval, method)
         if workers == 1:
-            _core.simulate_many(*args, 0, 1, Y, info, cancel)
+            _core.simulate_many(*args, 0, 1, Y, YZ, info, cancel)
         else:
             # the calling thread takes a share too: it is the one that sees
             # Ctrl-C, and tells the others through cancel
             with ThreadPoolExecutor(max_workers=workers - 1) as ex:
-                futs = [ex.submit(_core.simulate_many, *args, w, workers, Y, info, cancel)
+                futs = [ex.submit(_core.simulate_many, *args, w, workers, Y, YZ, info, cancel)
                         for w in range(1, workers)]
                 try:
-                    _core.simulate_many(*args, 0, workers, Y, info, cancel)
+                    _core.simulate_many(*args, 0, workers, Y, YZ, info, cancel)
                 finally:
                     for f in futs:
                         f.result()
@@ -625,20 +629,16 @@ class Dynamics:
         for i in range(m):
             msg, status[i] = _end_of_run(int(status[i]), int(info[i, 5]), 0)
             messages.append(msg)
+        # the domain events watch the step ends; a sample between them that
+        # left the model ends its row there (the core found it, per row)
+        inside = info[:, 6].astype(np.intp)
+        for i in np.flatnonzero(inside < done):
+            Y[i, inside[i]:] = np.nan
+            done[i], status[i] = inside[i], _core.WS_EDOMAIN
+            messages[i] = _SAMPLE_OUTSIDE
         psi, theta, phi = Y[:, :, 0], Y[:, :, 1], Y[:, :, 2]
-        if m:
-            q2, bden, flank, dst = _core.domain(*self._p, psi, theta)
-            out = (dst < 0) | (q2 <= 0)
-            if not pseudo:
-                out |= (bden <= 0) | (flank <= 0)
-            out &= np.arange(k) < done[:, None]
-            for i in np.flatnonzero(out.any(axis=1)):
-                j = int(np.argmax(out[i]))
-                Y[i, j:] = np.nan
-                done[i], status[i] = j, _core.WS_EDOMAIN
-                messages[i] = _SAMPLE_OUTSIDE
         t = Y[:, :, 3] if pseudo else np.where(np.arange(k) < done[:, None], t_eval, np.nan)
-        y, z, _ = _core.position(*self._p, psi, theta)
+        y, z = np.ascontiguousarray(YZ[:, 0]), np.ascontiguousarray(YZ[:, 1])
         rs = lambda a: a.reshape(shape + a.shape[1:])
         return Trajectory(t=rs(np.ascontiguousarray(t)), psi=rs(np.ascontiguousarray(psi)),
                           theta=rs(np.ascontiguousarray(theta)), phi=rs(np.ascontiguousarray(phi)),
@@ -676,12 +676,17 @@ class Dynamics:
             status = _core.WS_EDOMAIN
             message = _SAMPLE_OUTSIDE
         t = Y[:, 3].copy() if pseudo else np.array(s)
-        psi, theta, phi = (np.ascontiguousarray(Y[:, i]) for i in range(3))
-        ev_y = r["ev_y"]
-        t_events = [tev[which == i] if not pseudo else yev[which == i, 3] for i in range(nuser)]
-        state_events = [yev[which == i, :3] for i in range(nuser)]
-        y_events = [ev_y[which == i] for i in range(nuser)]
-        tau_events = [tev[which == i] for i in range(nuser)] if pseudo else None
+        psi, theta, phi = Y[:, 0].copy(), Y[:, 1].copy(), Y[:, 2].copy()
+        if nuser:
+            ev_y = r["ev_y"]
+            t_events = [tev[which == i] if not pseudo else yev[which == i, 3]
+                        for i in range(nuser)]
+            state_events = [yev[which == i, :3] for i in range(nuser)]
+            y_events = [ev_y[which == i] for i in range(nuser)]
+            tau_events = [tev[which == i] for i in range(nuser)] if pseudo else None
+        else:
+            t_events, state_events, y_events = [], [], []
+            tau_events = [] if pseudo else None
         period = np.float64(r["period"]) if r["method"] == "periodic" else None
         sol = None
         if r["dense"] is not None and len(r["dense"]):
@@ -689,7 +694,7 @@ class Dynamics:
             sol = DenseSolution(r["dense"], n, t0, r["t_final"] if status != 0 else t1,
                                 period or 0.0, r["shift"])
         return Trajectory(t=t, psi=psi, theta=theta, phi=phi,
-                          x=x0 + v * t, y=y, z=z,
+                          x=t * v if x0 == 0.0 else x0 + v * t, y=y, z=z,
                           tau=np.array(s) if pseudo else None, t_events=t_events,
                           state_events=state_events, y_events=y_events, tau_events=tau_events,
                           event_names=names, status=int(status), message=message,
