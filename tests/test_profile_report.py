@@ -65,3 +65,22 @@ def test_report_profile_bad_input(tmp_path, capsys, args, words):
     assert rc == 2
     one_line_error(capsys.readouterr().err, *words)
     assert not (tmp_path / "rep").exists()
+
+
+def test_amplitude_sweep_ends_where_the_flange_takes_over():
+    # The report's exact curves run up to the largest amplitude with an exact
+    # orbit.  Independently of the 3D motion, the zero-yaw contact geometry
+    # says where the orbit would have to run on a flange (contact angle above
+    # 45 degrees): the sweep must stop at the last step before that.
+    from wheelset._profile_report import _amplitude_sweep
+    ws = wheelset.Wheelset.from_profiles(profiles.s1002(), profiles.rail_60e1(),
+                                         inclination=1 / 40)
+    rows, why = _amplitude_sweep(ws, step_mm=0.25, start_mm=5.5, stop_mm=8.0)
+    a_last = rows[-1]["a"]
+    y = np.linspace(-a_last, a_last, 2001) * 1e-3
+    assert not ws.contact_geometry(y).flange.any()
+    y_next = np.linspace(0, a_last + 0.25, 2001) * 1e-3
+    assert ws.contact_geometry(y_next).flange.any()
+    assert "flange" in why
+    # every row carries the exact and the EN 15302 values
+    assert all(r["lam"] > 0 and r["t_en"] > 0 for r in rows)

@@ -212,26 +212,44 @@ def _exact_rows(ws, amplitudes_mm):
     return rows
 
 
+def _amplitude_sweep(ws, step_mm=0.25, start_mm=1.0, stop_mm=10.0):
+    """Exact and EN 15302 rows from ``start_mm`` in steps of ``step_mm`` up to
+    the last amplitude whose exact orbit exists (it ends at flange contact,
+    or where the single-point model ends); that limit, and why, as text."""
+    rows, why = [], ""
+    for a in np.arange(start_mm, stop_mm + 1e-9, step_mm):
+        try:
+            ws.wavelength(a * 1e-3)
+        except ValueError as exc:
+            why = str(exc)
+            break
+        rows.extend(_exact_rows(ws, (float(a),)))
+    return rows, why
+
+
 def _exact_figure(ctx, results, name):
+    """Per pair (one row each): wavelength and tan gamma_e against the
+    amplitude, exact 3D, EN 15302 and Klingel with the nominal conicity."""
     import matplotlib.pyplot as plt
-    fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, axs = plt.subplots(len(results), 2, figsize=(11, 3.6 * len(results)), squeeze=False)
     for k, (label, rows) in enumerate(results):
         a = [r["a"] for r in rows]
-        c = f"C{k}"
-        axs[0].plot(a, [r["lam"] for r in rows], color=c, marker="o", ms=3,
-                    label=f"{label}: exact 3D")
-        axs[0].plot(a, [r["lam_en"] for r in rows], color=c, ls="--", label=f"{label}: EN 15302")
-        axs[1].plot(a, [r["t_ex"] for r in rows], color=c, marker="o", ms=3,
-                    label=f"{label}: exact 3D")
-        axs[1].plot(a, [r["t_en"] for r in rows], color=c, ls="--", label=f"{label}: EN 15302")
-    axs[0].set_ylabel("wavelength [m]")
-    axs[1].set_ylabel("equivalent conicity tan gamma_e")
-    for ax in axs:
-        ax.set_xlabel("lateral amplitude y_max [mm]")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    axs[0].set_title("Kinematic wavelength: exact 3D against EN 15302")
-    axs[1].set_title("Equivalent conicity: exact 3D against EN 15302")
+        ax0, ax1 = axs[k]
+        ax0.plot(a, [r["lam"] for r in rows], color="C0", marker="o", ms=3, label="exact 3D")
+        ax0.plot(a, [r["lam_en"] for r in rows], color="C1", ls="--", label="EN 15302")
+        ax0.axhline(rows[0]["lam_k"], color="C3", ls=":",
+                    label=f"Klingel, nominal h0 = {rows[0]['h0']:.4f}")
+        ax1.plot(a, [r["t_ex"] for r in rows], color="C0", marker="o", ms=3, label="exact 3D")
+        ax1.plot(a, [r["t_en"] for r in rows], color="C1", ls="--", label="EN 15302")
+        ax1.axhline(rows[0]["h0"], color="C3", ls=":", label="nominal h0 (Klingel)")
+        ax0.set_ylabel("wavelength [m]")
+        ax1.set_ylabel("tan gamma_e")
+        ax0.set_title(f"{label}: kinematic wavelength")
+        ax1.set_title(f"{label}: equivalent conicity")
+        for ax in (ax0, ax1):
+            ax.set_xlabel("lateral amplitude y_max [mm] (up to flange contact)")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
     fig.tight_layout()
     return ctx.save(fig, name)
 
@@ -271,9 +289,12 @@ def exact_section(ctx):
     for label, ws in pairs:
         ctx.progress(f"exact 3D wavelengths: {label}")
         rows = _exact_rows(ws, (1, 2, 3, 4, 5, 6))
-        results.append((label, rows))
+        sweep, why = _amplitude_sweep(ws)
+        results.append((label, sweep or rows))
+        limit = (f" The exact orbits exist up to y_max = {sweep[-1]['a']:g} mm (0.25 mm "
+                 f"steps); beyond, {why[0].lower() + why[1:]}" if sweep and why else "")
         text.append(f"**{label}** (nominal conicity h0 = {rows[0]['h0']:.4f}, Klingel's "
-                    f"wavelength {rows[0]['lam_k']:.3f} m)")
+                    f"wavelength {rows[0]['lam_k']:.3f} m).{limit}")
         text.append(_md_table(
             ["y_max [mm]", "lambda exact [m]", "lambda EN 15302 [m]", "tan gamma_e exact",
              "tan gamma_e EN 15302", "exact / EN 15302"],
