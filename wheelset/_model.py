@@ -27,6 +27,22 @@ _SCALAR_INDEX = {getattr(_core, name): i for name, i in _core.SCALAR_INDEX.items
                  if getattr(_core, name).signature is None}
 
 
+#: the amplitude keywords' description, shared by the orbit methods' docstrings
+_AMPLITUDES_DOC = """ the yaw amplitude [rad], the roll amplitude [rad], the
+            lateral amplitude [m] (as EN 15302 quotes it, e.g. 0.003) or the
+            value of :meth:`first_integral` on the orbit; each below the
+            separatrix (:attr:`psi_max_closed`, :attr:`level_max_closed`) and at
+            least 1e-12 rad, 1e-12 rad, 1e-12 d, 1e-24 respectively (below, the
+            orbit is linear: call the method without an amplitude)."""
+
+
+def _amplitude_doc(f):
+    """Fill ``{AMPLITUDES}`` in ``f``'s docstring with the amplitude keywords' text."""
+    f.__doc__ = f.__doc__.replace("{AMPLITUDES}", _AMPLITUDES_DOC)
+    return f
+
+
+
 def _fmt(x):
     return np.array2string(np.asarray(x), precision=6, threshold=6, edgeitems=2) \
         if np.ndim(x) else f"{float(x):.6g}"
@@ -1031,6 +1047,7 @@ class Wheelset:
                              "limit call the method without an amplitude")
         return name, code, arr
 
+    @_amplitude_doc
     def orbit_info(self, *, psi_max=None, theta_max=None, y_max=None, level=None):
         """Closed orbits with the given amplitude(s): amplitudes, level and period.
 
@@ -1043,12 +1060,7 @@ class Wheelset:
         Parameters
         ----------
         psi_max, theta_max, y_max, level : float or array_like, optional
-            Exactly one: the yaw amplitude [rad], the roll amplitude [rad], the
-            lateral amplitude [m] (as EN 15302 quotes it, e.g. 0.003) or the
-            value of :meth:`first_integral` on the orbit; each below the
-            separatrix (:attr:`psi_max_closed`, :attr:`level_max_closed`) and at
-            least 1e-12 rad, 1e-12 rad, 1e-12 d, 1e-24 respectively (below, the
-            orbit is linear: call the method without an amplitude).
+            Exactly one:{AMPLITUDES}
 
         Returns
         -------
@@ -1080,18 +1092,14 @@ class Wheelset:
         warn_cone(out[-1], "orbit")
         return OrbitInfo(*(_S(o) for o in out[:-1]))
 
+    @_amplitude_doc
     def wavelength(self, *, psi_max=None, theta_max=None, y_max=None, level=None):
         """Wavelength ``v T`` of the oscillation, independent of ``v``.
 
         Parameters
         ----------
         psi_max, theta_max, y_max, level : float or array_like, optional
-            At most one: the yaw amplitude [rad], the roll amplitude [rad], the
-            lateral amplitude [m] (as EN 15302 quotes it, e.g. 0.003) or the
-            value of :meth:`first_integral` on the orbit; each below the
-            separatrix (:attr:`psi_max_closed`, :attr:`level_max_closed`) and at
-            least 1e-12 rad, 1e-12 rad, 1e-12 d, 1e-24 respectively (below, the
-            orbit is linear: call the method without an amplitude).
+            At most one:{AMPLITUDES}
             With none: the small-amplitude limit ``2 pi v / omega`` of (56).
 
         Returns
@@ -1120,6 +1128,7 @@ class Wheelset:
             return np.float64(2.0 * math.pi / float(self.omega(1.0)))
         return self.orbit_info(**kw).wavelength
 
+    @_amplitude_doc
     def period(self, v, *, psi_max=None, theta_max=None, y_max=None, level=None):
         """Period ``T = wavelength / |v|`` (small-amplitude limit ``2 pi / omega`` with no amplitude).
 
@@ -1128,12 +1137,7 @@ class Wheelset:
         v : float or array_like
             Forward speed [m/s], finite and non-zero.
         psi_max, theta_max, y_max, level : float or array_like, optional
-            At most one: the yaw amplitude [rad], the roll amplitude [rad], the
-            lateral amplitude [m] (as EN 15302 quotes it, e.g. 0.003) or the
-            value of :meth:`first_integral` on the orbit; each below the
-            separatrix (:attr:`psi_max_closed`, :attr:`level_max_closed`) and at
-            least 1e-12 rad, 1e-12 rad, 1e-12 d, 1e-24 respectively (below, the
-            orbit is linear: call the method without an amplitude).
+            At most one:{AMPLITUDES}
 
         Returns
         -------
@@ -1161,6 +1165,7 @@ class Wheelset:
         return _S(finite_result(T, "v is too small in magnitude: the period "
                                    "wavelength/|v| overflows double precision"))
 
+    @_amplitude_doc
     def frequency(self, v, *, psi_max=None, theta_max=None, y_max=None, level=None):
         """Angular frequency ``2 pi / T`` at the given amplitude (``omega`` of (56) with none).
 
@@ -1169,12 +1174,7 @@ class Wheelset:
         v : float or array_like
             Forward speed [m/s], finite and non-zero.
         psi_max, theta_max, y_max, level : float or array_like, optional
-            At most one: the yaw amplitude [rad], the roll amplitude [rad], the
-            lateral amplitude [m] (as EN 15302 quotes it, e.g. 0.003) or the
-            value of :meth:`first_integral` on the orbit; each below the
-            separatrix (:attr:`psi_max_closed`, :attr:`level_max_closed`) and at
-            least 1e-12 rad, 1e-12 rad, 1e-12 d, 1e-24 respectively (below, the
-            orbit is linear: call the method without an amplitude).
+            At most one:{AMPLITUDES}
 
         Returns
         -------
@@ -1199,6 +1199,7 @@ class Wheelset:
         return _S(finite_result(f, "v is too large in magnitude: the frequency 2 pi/T "
                                    "overflows"))
 
+    @_amplitude_doc
     def equivalent_conicity(self, *, psi_max=None, theta_max=None, y_max=None, level=None):
         """Equivalent conicity, eq. (8) *corrected*: ``h* = omega^2 R0 d0 / v^2``.
 
@@ -1208,12 +1209,7 @@ class Wheelset:
         Parameters
         ----------
         psi_max, theta_max, y_max, level : float or array_like, optional
-            At most one: the yaw amplitude [rad], the roll amplitude [rad], the
-            lateral amplitude [m] (as EN 15302 quotes it, e.g. 0.003) or the
-            value of :meth:`first_integral` on the orbit; each below the
-            separatrix (:attr:`psi_max_closed`, :attr:`level_max_closed`) and at
-            least 1e-12 rad, 1e-12 rad, 1e-12 d, 1e-24 respectively (below, the
-            orbit is linear: call the method without an amplitude).
+            At most one:{AMPLITUDES}
             With none: the linear value ``h / (1 - l)``.
 
         Returns
@@ -1241,6 +1237,7 @@ class Wheelset:
         (hs,), _ = self._call(_core.equivalent_conicity, (1.0, om), ("v", "omega"))
         return _S(hs)
 
+    @_amplitude_doc
     def orbit(self, n=256, *, psi_max=None, theta_max=None, y_max=None, level=None):
         """The closed orbit with one amplitude, sampled at ``n`` points without integration.
 
@@ -1249,12 +1246,7 @@ class Wheelset:
         n : int
             Number of points, an integer in [1, 1e8].
         psi_max, theta_max, y_max, level : float, optional
-            Exactly one: the yaw amplitude [rad], the roll amplitude [rad], the
-            lateral amplitude [m] (as EN 15302 quotes it, e.g. 0.003) or the
-            value of :meth:`first_integral` on the orbit; each below the
-            separatrix (:attr:`psi_max_closed`, :attr:`level_max_closed`) and at
-            least 1e-12 rad, 1e-12 rad, 1e-12 d, 1e-24 respectively (below, the
-            orbit is linear: call the method without an amplitude).
+            Exactly one:{AMPLITUDES}
 
         Returns
         -------
