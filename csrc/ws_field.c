@@ -74,6 +74,19 @@ static double theta_pseudo(const ws_geometry *g, const ws_trig *w)
     return g->h * g->h * w->sp * (g->k - w->C) / w->s2;
 }
 
+/* B of (43) at speed v [1/s], with the trigonometry of (psi, theta) in w */
+static inline int b_speed(const ws_geometry *g, double psi, double theta, double v, ws_trig *w,
+                          double *B)
+{
+    double b;
+    int st = trig(g, psi, theta, w);
+    if (st) return st;
+    if (!isfinite(v)) return WS_ENONFINITE;
+    if ((st = b_unit(g, w, &b))) return st;
+    *B = v * b;
+    return isfinite(*B) ? WS_OK : WS_ENONFINITE;
+}
+
 /*
  * ws_B - the time scale B(psi, theta) of (43) with the erratum; dtau/dt = B (48).
  * Given:   g, psi, theta [rad], v forward speed [m/s]
@@ -83,13 +96,7 @@ static double theta_pseudo(const ws_geometry *g, const ws_trig *w)
 int ws_B(const ws_geometry *g, double psi, double theta, double v, double *B)
 {
     ws_trig w;
-    double b;
-    int st = trig(g, psi, theta, &w);
-    if (st) return st;
-    if (!isfinite(v)) return WS_ENONFINITE;
-    if ((st = b_unit(g, &w, &b))) return st;
-    *B = v * b;
-    return finite_n(B, 1);
+    return b_speed(g, psi, theta, v, &w, B);
 }
 
 /*
@@ -101,12 +108,8 @@ int ws_rates(const ws_geometry *g, double psi, double theta, double v, double ra
 {
     ws_trig w;
     double b;
-    int st = trig(g, psi, theta, &w);
+    int st = b_speed(g, psi, theta, v, &w, &b);
     if (st) return st;
-    if (!isfinite(v)) return WS_ENONFINITE;
-    if ((st = b_unit(g, &w, &b))) return st;
-    b *= v;
-    if (!isfinite(b)) return WS_ENONFINITE;
     rates[0] = -w.st * b;
     rates[1] = theta_pseudo(g, &w) * b;
     rates[2] = w.C * b;
