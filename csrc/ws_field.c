@@ -106,6 +106,13 @@ int ws_B(const ws_geometry *g, double psi, double theta, double v, double *B)
  */
 int ws_rates(const ws_geometry *g, double psi, double theta, double v, double rates[3])
 {
+    double cs[4];
+    return ws__rates_cs(g, psi, theta, v, rates, cs);
+}
+
+int ws__rates_cs(const ws_geometry *g, double psi, double theta, double v, double rates[3],
+                 double cs[4])
+{
     ws_trig w;
     double b;
     int st = b_speed(g, psi, theta, v, &w, &b);
@@ -113,6 +120,7 @@ int ws_rates(const ws_geometry *g, double psi, double theta, double v, double ra
     rates[0] = -w.st * b;
     rates[1] = theta_pseudo(g, &w) * b;
     rates[2] = w.C * b;
+    cs[0] = w.cp; cs[1] = w.sp; cs[2] = w.ct; cs[3] = w.st;
     return finite_n(rates, 3);
 }
 

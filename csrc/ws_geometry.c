@@ -221,12 +221,17 @@ static void axial(const ws_geometry *g, double cp, double sp, double ct, double 
  */
 int ws_domain(const ws_geometry *g, double psi, double theta, double m[3])
 {
-    double q, chi[2], cp, sp, ct, st, r0, r1, den0, s2;
-    /* qfactor's checks from one sine and cosine (no tangent): the
-       integrator calls this at every step */
+    double cs[4];
     if (!isfinite(psi) || !isfinite(theta)) return WS_ENONFINITE;
     if (!(fabs(psi) < 0.5 * M_PI)) return WS_EDOMAIN;
-    cp = cos(psi); sp = sin(psi); ct = cos(theta); st = sin(theta);
+    cs[0] = cos(psi); cs[1] = sin(psi); cs[2] = cos(theta); cs[3] = sin(theta);
+    return ws__domain_cs(g, cs, m);
+}
+
+int ws__domain_cs(const ws_geometry *g, const double cs[4], double m[3])
+{
+    double q, chi[2], cp = cs[0], sp = cs[1], ct = cs[2], st = cs[3], r0, r1, den0, s2;
+    /* qfactor's checks from the sine and cosine (no tangent) */
     s2 = (cp - g->h * sp) * (cp + g->h * sp);
     if (!(cp > 0.0) || !(s2 > 0.0)) return WS_EDOMAIN;
     q = sqrt(s2) / cp;

@@ -8,6 +8,7 @@
  */
 #include <math.h>
 #include "ws_traj.h"
+#include "ws_internal.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -15,9 +16,12 @@
 
 static int rhs_physical(double t, const double *y, double *f, void *ctx)
 {
-    const ws_traj *tr = (const ws_traj *)ctx;
+    ws_traj *tr = (ws_traj *)ctx;
+    int st = ws__rates_cs(&tr->g, y[0], y[1], tr->v, f, tr->cache + 2);
     (void)t;
-    return ws_rates(&tr->g, y[0], y[1], tr->v, f);
+    tr->cache[0] = st == WS_OK ? y[0] : NAN;
+    tr->cache[1] = y[1];
+    return st;
 }
 
 static int rhs_pseudo(double tau, const double *y, double *f, void *ctx)
@@ -32,7 +36,10 @@ static int events(double t, const double *y, double *gv, void *ctx)
     const ws_traj *tr = (const ws_traj *)ctx;
     double psi = y[0], theta = y[1], time = tr->pseudo ? y[3] : t, m[3], yy, zz, f[2];
     int i, st;
-    if ((st = ws_domain(&tr->g, psi, theta, m))) return st;
+    /* the sines of the step's last stage, computed at this very state */
+    st = psi == tr->cache[0] && theta == tr->cache[1] ? ws__domain_cs(&tr->g, tr->cache + 2, m)
+                                                      : ws_domain(&tr->g, psi, theta, m);
+    if (st) return st;
     gv[WS_TRAJ_EV_SINGULAR(tr)] = m[0] - tr->margin;
     gv[WS_TRAJ_EV_BSING(tr)] = m[1] - tr->margin;
     gv[WS_TRAJ_EV_FLANK(tr)] = m[2] - tr->margin;
@@ -86,6 +93,7 @@ int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, const double *rtol, const do
         if (tr->ev[i].kind < WS_EV_PSI || tr->ev[i].kind > WS_EV_X) return WS_EPARAM;
         if (!isfinite(tr->ev[i].value)) return WS_EPARAM;
     }
+    tr->cache[0] = tr->cache[1] = NAN;
     n = tr->pseudo ? 4 : 3;
     p->n = n;
     p->rhs = tr->pseudo ? rhs_pseudo : rhs_physical;

@@ -37,6 +37,11 @@ typedef struct {
                         flank margin = margin (ws_domain)           */
     int nuser;
     ws_event_spec ev[WS_TRAJ_NUSER];
+    /* (psi, theta, cos psi, sin psi, cos theta, sin theta) of the last
+       physical-time rates: the integrator's last stage of a step is at the
+       state its domain events are checked at, so they reuse the sines.
+       Reset by ws_traj_problem; written only by this trajectory's thread. */
+    double cache[6];
 } ws_traj;
 
 /* Index of the three built-in domain events in the event vector. */
