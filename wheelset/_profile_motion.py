@@ -207,15 +207,18 @@ def _flange_note(pw, a):
 
 def wavelength(pw, y_max, *, rtol=1e-10, atol=1e-13, max_jumps=1000, full=False):
     """Exact wavelength through ``(y_max, psi = 0)``; see :meth:`ProfileWheelset.wavelength`."""
+    from ._profile_orbits import centre_start
     ym = _amplitudes(y_max)
     rtol, atol, max_jumps = _tolerances(rtol, atol, max_jumps)
-    lam, ymin, nj, st = _core.ywavelength(pw._pair, np.ascontiguousarray(ym.ravel()),
+    # the amplitude is measured from the equilibrium (0 for a symmetric pair)
+    start = centre_start(pw, ym)
+    lam, ymin, nj, st = _core.ywavelength(pw._pair, np.ascontiguousarray(start.ravel()),
                                           rtol, atol, max_jumps)
     if np.any(st < 0):
         i = int(np.flatnonzero(st < 0)[0])
-        a = float(ym.ravel()[i])
-        raise ValueError(f"no kinematic orbit through y_max = {a:.6g} m: {_why(st[i])}"
-                         + _flange_note(pw, a))
+        a = float(start.ravel()[i])
+        raise ValueError(f"no kinematic orbit through y = {a:.6g} m (amplitude "
+                         f"{float(ym.ravel()[i]):.6g} m): {_why(st[i])}" + _flange_note(pw, a))
     lam = lam.reshape(ym.shape)
     if full:
         return (lam[()] if lam.ndim == 0 else lam, ymin.reshape(ym.shape),

@@ -574,3 +574,190 @@ class ProfileWheelset:
         from . import _profile_motion
         return _profile_motion.simulate(self, y0, psi0, v, t, rtol=rtol, atol=atol,
                                         max_jumps=max_jumps)
+
+    # ------------------------------- pose, equilibrium, orbits, linearisation
+    # (composed from the core's calls in _profile_orbits.py)
+    def position(self, y, psi):
+        """Roll and height of the wheelset at poses ``(y, psi)``, solved for contact.
+
+        The bicone's :meth:`Wheelset.position` gives ``(y, z)`` from
+        ``(psi, theta)``; for profiles the state is ``(y, psi)`` (``y`` stays
+        continuous through a contact jump, the roll's rate does not), so this
+        is its inverse in the roll: the ``theta`` at which both wheels touch
+        their rails, and the centre's height.
+
+        Parameters
+        ----------
+        y : float or array_like
+            Lateral displacement of the centre [m], positive to the left.
+        psi : float or array_like
+            Yaw [rad], ``|psi| < 0.2``; broadcast against ``y``.
+
+        Returns
+        -------
+        roll, z : numpy.float64 or ndarray
+            Roll theta [rad] (left wheel up positive; the paper's "pitch")
+            and height of the centre above its centred, unyawed position
+            [m], in the broadcast shape of the inputs.
+
+        Raises
+        ------
+        ValueError
+            Non-finite input, ``|psi| >= 0.2``, or no contact of both wheels
+            at a pose (derailed, or the contact iteration failed), naming
+            the pose.
+
+        Notes
+        -----
+        For the bicone through :meth:`Wheelset.as_profiles`,
+        ``roll, z = pw.position(*bicone.position(psi, theta)[:1], psi)``
+        gives back ``theta`` and the corrected (35) to about 1e-12.
+        """
+        from . import _profile_orbits
+        return _profile_orbits.position(self, y, psi)
+
+    def equilibrium(self):
+        """The centred equilibrium: steady rolling at zero yaw.
+
+        Returns
+        -------
+        ProfileEquilibrium
+            ``y`` where the zero-yaw yaw rate vanishes (``delta_r(y) = 0``;
+            0 for a mirror-symmetric pair), the roll and height there, the
+            smooth branch of the contact around it (between the nearest
+            contact jumps) and whether it lies at a jump.  Computed once and
+            cached.
+
+        Raises
+        ------
+        ValueError
+            No stable centre within +-8 mm (``delta_r`` does not restore the
+            wheelset towards a centre).
+
+        Notes
+        -----
+        The nearest zero of ``dpsi/dt(y, psi = 0)`` to ``y = 0`` at which
+        ``(d ydot/d psi) (d psidot/d y) < 0`` (a centre), from a 0.01 mm
+        grid refined by Brent's method on the core's rates.  Where the
+        zero-yaw yaw rate changes sign by a contact jump the equilibrium is
+        the jump (``smooth`` is ``False``).  For an asymmetric pair (different
+        wheels, radii or rails) it is not at ``y = 0``: the amplitudes of
+        :meth:`wavelength`, :meth:`orbit` and
+        ``equivalent_conicity(method="exact")`` are measured from it.
+        """
+        from . import _profile_orbits
+        return _profile_orbits.equilibrium(self)
+
+    def orbit(self, n=256, *, y_max, rtol=1e-10, atol=1e-13, max_jumps=1000):
+        """The closed orbit of lateral amplitude ``y_max``, sampled at ``n`` points once round.
+
+        Parameters
+        ----------
+        n : int, optional
+            Number of samples, in [1, 1e7], equally spaced in the distance
+            travelled (default 256).
+        y_max : float
+            Amplitude [m], in (0, 0.02]: the orbit passes through
+            ``(y_eq + y_max, psi = 0)``, ``y_eq`` the :meth:`equilibrium`.
+        rtol, atol : float, optional
+            Integrator tolerances on ``(y, psi)``.
+        max_jumps : int, optional
+            More contact jumps on a half orbit stop with an error.
+
+        Returns
+        -------
+        ProfileOrbit
+            ``y, psi, s, roll, z`` of shape ``(n,)``, the turning points
+            ``y_start, y_min``, ``psi_max, psi_min``, the ``wavelength`` and
+            every contact jump once round.
+
+        Raises
+        ------
+        TypeError
+            More than one amplitude (use :meth:`phase_portrait`).
+        ValueError
+            An amplitude outside (0, 0.02], or an orbit that reaches
+            persistent flange or two-point contact or loses contact (the
+            single-point model ends there; the message names the cause).
+
+        Notes
+        -----
+        The orbit is the motion from ``(y_eq + y_max, 0)`` over one
+        wavelength (:meth:`simulate`'s reversible half orbit, so the first
+        and last samples meet exactly).  ``psi_max`` is located by
+        successive refinement along the orbit to 1e-7 of the wavelength.
+        """
+        from . import _profile_orbits
+        return _profile_orbits.orbit(self, n, y_max=y_max, rtol=rtol, atol=atol,
+                                     max_jumps=max_jumps)
+
+    def phase_portrait(self, amplitudes, n=256, *, workers=None, rtol=1e-10, atol=1e-13,
+                       max_jumps=1000):
+        """Closed orbits of several amplitudes, as ``(m, n)`` arrays.
+
+        Parameters
+        ----------
+        amplitudes : array_like
+            Lateral amplitudes [m], each in (0, 0.02] (see :meth:`orbit`).
+        n : int, optional
+            Samples per orbit (default 256).
+        workers : int, optional
+            Threads (default: the machine's cores): the core's wavelength
+            and motion release the GIL, so the orbits run in parallel.
+        rtol, atol, max_jumps : optional
+            As :meth:`orbit`.
+
+        Returns
+        -------
+        ProfilePhasePortrait
+            ``y, psi, s`` of shape ``(m, n)``, ``y_max, wavelength, psi_max``
+            of shape ``(m,)`` and the rows as :class:`ProfileOrbit`.
+
+        Raises
+        ------
+        ValueError
+            As :meth:`orbit`, for the first amplitude that fails.
+        """
+        from . import _profile_orbits
+        return _profile_orbits.phase_portrait(self, amplitudes, n, workers=workers, rtol=rtol,
+                                              atol=atol, max_jumps=max_jumps)
+
+    def linearise(self, v):
+        """Linear coefficients of the ``(y, psi)`` field at the centred equilibrium.
+
+        Parameters
+        ----------
+        v : float
+            Forward speed [m/s], finite and non-zero.
+
+        Returns
+        -------
+        ProfileLinearisation
+            ``dy/dt = a psi``, ``dpsi/dt = b (y - y_eq)``; ``omega =
+            sqrt(-a b)`` [rad/s], the linear wavelength and the equivalent
+            conicity ``(omega / v)^2 r0 e0`` they imply, the bicone's
+            ``a01, b10`` of (54)-(55) through the roll slope, and the range
+            of ``y`` (the contact branch between the nearest jumps) where the
+            linearisation holds.
+
+        Raises
+        ------
+        ValueError
+            ``v`` zero or not finite; the equilibrium lies at a contact jump
+            (no linearisation of a discontinuous field); the equilibrium is
+            not a centre.
+
+        Notes
+        -----
+        Central differences of the core's no-slip rates at steps ``h`` and
+        ``h/2`` combined by one Richardson step (error ``O(h^4)``; the
+        same with ``2h, h`` gives the error estimate), with
+        ``h = min(0.01 mm, a twentieth of the distance to the nearest jump)`` in
+        ``y`` and 1e-4 rad in ``psi``.  For S1002/60E1 at 1:40 the contact
+        of one wheel jumps at ``y = +-0.2259 mm``, so this is the linear
+        field of the central branch: it gives the wavelength of orbits with
+        ``y_max`` well inside 0.2259 mm only.  For the bicone through
+        :meth:`Wheelset.as_profiles` it is (54)-(56) to about 1e-9.
+        """
+        from . import _profile_orbits
+        return _profile_orbits.linearise(self, v)

@@ -1,0 +1,439 @@
+"""Pose, equilibrium, orbits, phase portraits and the linearisation of a
+wheelset with real profiles: the bicone's API (``position``, ``orbit``,
+``phase_portrait``, ``linearise``) on the 3D contact with yaw.
+
+The numerics are the C core's (``csrc/ws_yaw.c``: the contact, the no-slip
+rates, the motion with located contact jumps); this module composes those
+calls.  State ``(y, psi)``; the roll ``theta`` and the centre's height are
+solved so that both wheels touch their rails.  :class:`ProfileWheelset`
+delegates to the functions here.
+"""
+import math
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _core
+from ._errors import as_float_array, integer, real_scalar
+from ._profile_motion import _amplitudes, _pose, _raise_bad, _tolerances, _why, contact, \
+    wavelength
+
+__all__ = ["ProfileEquilibrium", "ProfileOrbit", "ProfilePhasePortrait",
+           "ProfileLinearisation"]
+
+#: half-width of the lateral range searched for the equilibrium and its branch [m]
+EQ_SEARCH = 0.008
+#: most samples of one orbit
+N_MAX = 10_000_000
+
+
+def _S(a):
+    a = np.asarray(a, dtype=float)
+    return a[()] if a.ndim == 0 else a
+
+
+# ------------------------------------------------------------------ position
+def position(pw, y, psi):
+    """``(roll, z)`` solved for contact at poses ``(y, psi)``; see
+    :meth:`ProfileWheelset.position`."""
+    c = contact(pw, y, psi)
+    return _S(c.roll), _S(c.z)
+
+
+# --------------------------------------------------------------- equilibrium
+@dataclass(frozen=True)
+class ProfileEquilibrium:
+    """The centred equilibrium of a profile wheelset: steady rolling at zero yaw.
+
+    Attributes
+    ----------
+    y : float
+        Lateral position of the equilibrium [m]: where the zero-yaw yaw
+        rate vanishes (``delta_r(y) = 0``); exactly 0 for a mirror-symmetric
+        pair.
+    roll, z : float
+        Roll [rad] and height of the centre [m] there.
+    branch : (float, float)
+        The zero-yaw interval of ``y`` around ``y`` between the nearest
+        contact jumps [m] (the ends of the search range, ``y +- 8 mm``,
+        where there is none): the smooth piece of the field that holds the
+        equilibrium.
+    smooth : bool
+        ``False`` where the equilibrium lies at a contact jump (``delta_r``
+        changes sign by jumping): the field is discontinuous there and has
+        no linearisation.
+    symmetric : bool
+        ``True`` for a mirror-symmetric pair (equilibrium at 0 exactly).
+    """
+    y: float
+    roll: float
+    z: float
+    branch: tuple
+    smooth: bool
+    symmetric: bool
+
+
+def _mirror_symmetric(pw):
+    """Whether the placed points of the right wheel/rail are the left's mirrored exactly."""
+    (xwl, rwl), (xwr, rwr), (xrl, zrl), (xrr, zrr) = pw._pts
+    return (xwl.shape == xwr.shape and xrl.shape == xrr.shape
+            and np.array_equal(xwl, -xwr[::-1]) and np.array_equal(rwl, rwr[::-1])
+            and np.array_equal(xrl, -xrr[::-1]) and np.array_equal(zrl, zrr[::-1]))
+
+
+def _yaw_rate0(pw, y):
+    """dpsi/dt at zero yaw and v = 1 for an array of y, NaN where the contact fails."""
+    y = np.ascontiguousarray(np.atleast_1d(np.asarray(y, float)))
+    _, r, st = _core.ycontact(pw._pair, y, np.zeros_like(y), np.ones_like(y))
+    out = r[:, 0].copy()
+    out[st < 0] = np.nan
+    return out
+
+
+def _ydot_per_psi_sign(pw, y0):
+    _, r, st = _core.ycontact(pw._pair, np.array([y0, y0]), np.array([1e-4, -1e-4]),
+                              np.ones(2))
+    if np.any(st < 0):
+        raise ValueError(f"no contact near the equilibrium y = {y0:.6g} m: {_why(st[st < 0][0])}")
+    return math.copysign(1.0, r[0, 3] - r[1, 3])
+
+
+def _brent(f, a, b, xtol=1e-16, maxiter=200):
+    """A root of f in [a, b] with f(a) f(b) < 0 (a jump of f across zero is found as well)."""
+    from scipy.optimize import brentq
+    return brentq(lambda x: float(f(x)), a, b, xtol=xtol, rtol=4 * np.finfo(float).eps,
+                  maxiter=maxiter)
+
+
+def equilibrium(pw):
+    """The centred equilibrium; cached on the wheelset.  See
+    :meth:`ProfileWheelset.equilibrium`."""
+    eq = getattr(pw, "_equilibrium_cache", None)
+    if eq is not None:
+        return eq
+    sym = _mirror_symmetric(pw)
+    grid = np.linspace(-EQ_SEARCH, EQ_SEARCH, 1601)
+    cg_jumps = np.unique(pw.contact_geometry(grid).jumps)
+    f = lambda y: _yaw_rate0(pw, y)[0]
+    if sym:
+        y_eq = 0.0
+        smooth = not np.any(np.abs(cg_jumps) < 1e-9)
+    else:
+        fg = _yaw_rate0(pw, grid)
+        # a centre needs (d ydot / d psi) (d psidot / d y) < 0
+        sa = _ydot_per_psi_sign(pw, 0.0)
+        ok = np.isfinite(fg[:-1]) & np.isfinite(fg[1:])
+        down = ok & (sa * fg[:-1] > 0) & (sa * fg[1:] <= 0)
+        if not down.any():
+            raise ValueError("no stable centre: the zero-yaw yaw rate (delta_r) does not "
+                             f"change sign towards the centre within +-{EQ_SEARCH * 1e3:g} mm "
+                             "(a profile pair that steers the wheelset to a flange)")
+        cand = np.flatnonzero(down)
+        i = int(cand[np.argmin(np.abs(0.5 * (grid[cand] + grid[cand + 1])))])
+        a, b = float(grid[i]), float(grid[i + 1])
+        y_eq = b if fg[i + 1] == 0 else _brent(f, a, b)
+        # at a jump, delta_r changes sign by jumping: the root is the jump
+        near = cg_jumps[np.abs(cg_jumps - y_eq) < 1e-8]
+        smooth = near.size == 0
+        if not smooth:
+            y_eq = float(near[0])
+    lo = cg_jumps[cg_jumps < y_eq - 1e-9]
+    hi = cg_jumps[cg_jumps > y_eq + 1e-9]
+    branch = (float(lo.max()) if lo.size else y_eq - EQ_SEARCH,
+              float(hi.min()) if hi.size else y_eq + EQ_SEARCH)
+    c = contact(pw, y_eq, 0.0)
+    eq = ProfileEquilibrium(y=float(y_eq), roll=float(c.roll), z=float(c.z), branch=branch,
+                            smooth=bool(smooth), symmetric=bool(sym))
+    pw._equilibrium_cache = eq
+    return eq
+
+
+def centre_start(pw, y_max):
+    """``y_eq + y_max``: the start of the orbit of amplitude ``y_max``."""
+    y_eq = equilibrium(pw).y
+    return y_max if y_eq == 0.0 else y_eq + y_max
+
+
+# ------------------------------------------------------------------- orbits
+@dataclass(frozen=True, repr=False)
+class ProfileOrbit:
+    """One closed orbit of a profile wheelset in the ``(y, psi)`` plane.
+
+    Attributes
+    ----------
+    y, psi : ndarray, shape (n,)
+        The orbit once round from ``(y_start, 0)``, equally spaced in the
+        distance travelled (the first point is not repeated) [m], [rad].
+    s : ndarray, shape (n,)
+        Distance along the track of each sample from the start [m].
+    roll, z : ndarray, shape (n,)
+        Roll [rad] and height of the centre [m] solved for contact.
+    y_max : float
+        Amplitude: ``y_start - y_eq`` [m].
+    y_eq : float
+        The equilibrium's lateral position (:meth:`ProfileWheelset.equilibrium`) [m].
+    y_start, y_min : float
+        The two lateral turning points (``psi = 0``) [m]; ``y_min`` is
+        ``y_eq - y_max`` only for a symmetric pair.
+    psi_max, psi_min : float
+        Largest and smallest yaw on the orbit [rad], located to about
+        ``1e-7`` of the wavelength in ``s``.
+    wavelength : float
+        Track length of one cycle [m].
+    jump_s, jump_y, jump_psi : ndarray
+        Distance from the start [m] and pose of each contact jump once round.
+    jump_wheel : ndarray of int
+        The wheel whose contact jumps (0 left, 1 right).
+    jump_from, jump_to : ndarray
+        Contact point on that wheel before / after, in its profile
+        coordinates [m].
+    """
+    y: np.ndarray
+    psi: np.ndarray
+    s: np.ndarray
+    roll: np.ndarray
+    z: np.ndarray
+    y_max: float
+    y_eq: float
+    y_start: float
+    y_min: float
+    psi_max: float
+    psi_min: float
+    wavelength: float
+    jump_s: np.ndarray
+    jump_y: np.ndarray
+    jump_psi: np.ndarray
+    jump_wheel: np.ndarray
+    jump_from: np.ndarray
+    jump_to: np.ndarray
+
+    def __repr__(self):
+        return (f"ProfileOrbit(n={self.y.size}, y_max={self.y_max:.6g} m, "
+                f"psi_max={self.psi_max:.6g} rad, wavelength={self.wavelength:.6g} m, "
+                f"{self.jump_s.size} contact jumps)")
+
+
+def _run(pw, y0, s, rtol, atol, max_jumps):
+    x, tab, lam, jumps, st = _core.ysimulate(pw._pair, float(y0), 0.0,
+                                             np.ascontiguousarray(s, dtype=float),
+                                             rtol, atol, max_jumps)
+    if st < 0:
+        raise ValueError(f"no kinematic orbit through y = {y0:.6g} m, psi = 0: {_why(st)}")
+    return x, tab, lam, jumps
+
+
+def _psi_extreme(pw, y0, lam, s0, sign, rtol, atol, max_jumps):
+    """The extreme of ``sign * psi`` along the orbit near ``s0``: zoom on a
+    grid of 65 samples, 32 times finer each pass, until the grid spacing is
+    below 1e-7 of the wavelength (psi is smooth or has a corner at a jump;
+    a quadratic maximum is then found to about 1e-14 relative)."""
+    ds = lam / 64.0
+    best_s, best = s0, -np.inf
+    while True:
+        s = best_s + np.linspace(-ds, ds, 65)
+        x, _, _, _ = _run(pw, y0, np.mod(s, lam), rtol, atol, max_jumps)
+        k = int(np.argmax(sign * x[:, 1]))
+        best_s, best = float(s[k]), float(x[k, 1])
+        if ds < 1e-7 * lam:
+            return best
+        ds /= 32.0
+
+
+def orbit(pw, n=256, *, y_max, rtol=1e-10, atol=1e-13, max_jumps=1000):
+    """The closed orbit of amplitude ``y_max``; see :meth:`ProfileWheelset.orbit`."""
+    n = integer(n, "n", 1, N_MAX)
+    ym = _amplitudes(y_max)
+    if ym.ndim:
+        raise TypeError("orbit() takes one amplitude y_max; use phase_portrait() for many")
+    a = float(ym)
+    rtol, atol, max_jumps = _tolerances(rtol, atol, max_jumps)
+    eq = equilibrium(pw)
+    lam, ymin, _ = wavelength(pw, a, rtol=rtol, atol=atol, max_jumps=max_jumps, full=True)
+    lam, ymin = float(lam), float(ymin)
+    y0 = centre_start(pw, a)
+    s = np.linspace(0.0, lam, n, endpoint=False)
+    # the motion's own wavelength (equal to lam) serves the sampling
+    x, tab, lam2, jumps = _run(pw, y0, s, rtol, atol, max_jumps)
+    coarse = np.linspace(0.0, lam, 129)[:-1]
+    xc, _, _, _ = _run(pw, y0, coarse, rtol, atol, max_jumps)
+    extremes = [_psi_extreme(pw, y0, lam, float(coarse[np.argmax(sg * xc[:, 1])]), sg,
+                             rtol, atol, max_jumps) for sg in (1.0, -1.0)]
+    taping = np.asarray(pw.taping_axial)
+    side = jumps[:, 3].astype(np.intp)
+    sign = np.where(side == 0, 1.0, -1.0)
+    return ProfileOrbit(
+        y=x[:, 0].copy(), psi=x[:, 1].copy(), s=s, roll=tab[:, 0].copy(),
+        z=tab[:, 1] - pw._zc0, y_max=a, y_eq=eq.y, y_start=y0, y_min=ymin,
+        psi_max=extremes[0], psi_min=extremes[1], wavelength=lam,
+        jump_s=jumps[:, 0].copy(), jump_y=jumps[:, 1].copy(), jump_psi=jumps[:, 2].copy(),
+        jump_wheel=side, jump_from=sign * jumps[:, 4] - taping[side],
+        jump_to=sign * jumps[:, 5] - taping[side])
+
+
+@dataclass(frozen=True, repr=False)
+class ProfilePhasePortrait:
+    """Several closed orbits of a profile wheelset in the ``(y, psi)`` plane.
+
+    Attributes
+    ----------
+    y, psi, s : ndarray, shape (m, n)
+        Row ``i`` is the orbit of amplitude ``y_max[i]`` once round (as
+        :attr:`ProfileOrbit.y`, ``psi``, ``s``).
+    y_max, wavelength, psi_max : ndarray, shape (m,)
+        Amplitude [m], wavelength [m] and largest yaw [rad] of each orbit.
+    orbits : list of ProfileOrbit
+        The rows as orbits (with roll, height and contact jumps).
+    """
+    y: np.ndarray
+    psi: np.ndarray
+    s: np.ndarray
+    y_max: np.ndarray
+    wavelength: np.ndarray
+    psi_max: np.ndarray
+    orbits: list
+
+    def __repr__(self):
+        return (f"ProfilePhasePortrait(m={self.y.shape[0]}, n={self.y.shape[1]}, "
+                f"y_max={np.array2string(self.y_max, precision=4, threshold=6)})")
+
+
+def phase_portrait(pw, amplitudes, n=256, *, workers=None, rtol=1e-10, atol=1e-13,
+                   max_jumps=1000):
+    """Orbits of several amplitudes on threads; see :meth:`ProfileWheelset.phase_portrait`."""
+    amps = _amplitudes(amplitudes).ravel()
+    if amps.size == 0:
+        raise ValueError("amplitudes must hold at least one amplitude")
+    n = integer(n, "n", 1, N_MAX)
+    if workers is not None:
+        workers = integer(workers, "workers", 1, 1024)
+    rtol, atol, max_jumps = _tolerances(rtol, atol, max_jumps)
+    equilibrium(pw)       # once, before the threads share the cache
+
+    def one(a):
+        return orbit(pw, n, y_max=float(a), rtol=rtol, atol=atol, max_jumps=max_jumps)
+
+    nw = min(workers or os.cpu_count() or 1, amps.size)
+    if nw <= 1:
+        orbits = [one(a) for a in amps]
+    else:
+        # the core's ywavelength and ysimulate release the GIL
+        with ThreadPoolExecutor(nw) as ex:
+            orbits = list(ex.map(one, amps))
+    return ProfilePhasePortrait(
+        y=np.stack([o.y for o in orbits]), psi=np.stack([o.psi for o in orbits]),
+        s=np.stack([o.s for o in orbits]), y_max=amps.copy(),
+        wavelength=np.array([o.wavelength for o in orbits]),
+        psi_max=np.array([o.psi_max for o in orbits]), orbits=orbits)
+
+
+# ------------------------------------------------------------ linearisation
+@dataclass(frozen=True)
+class ProfileLinearisation:
+    """The linear field of a profile wheelset at its centred equilibrium.
+
+    ``dy/dt = a psi`` and ``dpsi/dt = b (y - y_eq)`` for small ``psi`` and
+    ``y - y_eq`` inside ``y_range`` (physical time).
+
+    Attributes
+    ----------
+    v : float
+        Forward speed [m/s].
+    y_eq : float
+        Equilibrium lateral position [m].
+    a : float
+        ``d(dy/dt)/dpsi`` [m/s per rad].
+    b : float
+        ``d(dpsi/dt)/dy`` [rad/s per m].
+    omega : float
+        ``sqrt(-a b)`` [rad/s], the small-amplitude angular frequency.
+    wavelength : float
+        ``2 pi |v| / omega`` [m].
+    conicity : float
+        The equivalent conicity it implies, ``(omega / v)^2 r0 e0``.
+    roll_slope : float
+        ``d theta / d y`` at the equilibrium [rad/m]; with it the bicone's
+        (54)-(55) in ``(psi, theta)``: ``a01 = b / roll_slope``,
+        ``b10 = a roll_slope``.
+    a01, b10 : float
+        Those two [1/s].
+    y_range : (float, float)
+        The zero-yaw branch of the contact that holds the equilibrium,
+        between the nearest contact jumps [m]: the linear field holds for
+        orbits inside it only (for S1002/60E1 1:40, ``|y| < 0.2259 mm``).
+    step : float
+        Half-width in ``y`` of the finite-difference stencil [m].
+    error : float
+        Estimated relative error of ``omega``: the change of the
+        Richardson-combined differences between steps ``(2h, h)`` and
+        ``(h, h/2)``.
+    """
+    v: float
+    y_eq: float
+    a: float
+    b: float
+    omega: float
+    wavelength: float
+    conicity: float
+    roll_slope: float
+    a01: float
+    b10: float
+    y_range: tuple
+    step: float
+    error: float
+
+
+def _richardson(fun, x0, h):
+    """Central differences at steps 2h, h and h/2, each pair combined to
+    O(h^4) by a Richardson step; returns the finer combination and its
+    change from the coarser one (an error estimate)."""
+    xs = x0 + np.array([2 * h, -2 * h, h, -h, 0.5 * h, -0.5 * h])
+    f = fun(xs)
+    d0 = (f[0] - f[1]) / (4 * h)
+    d1 = (f[2] - f[3]) / (2 * h)
+    d2 = (f[4] - f[5]) / h
+    r1 = (4.0 * d1 - d0) / 3.0
+    r2 = (4.0 * d2 - d1) / 3.0
+    return float(r2), float(abs(r2 - r1))
+
+
+def linearise(pw, v):
+    """Linear coefficients at the equilibrium; see :meth:`ProfileWheelset.linearise`."""
+    v = real_scalar(v, "v")
+    if v == 0:
+        raise ValueError("v must be non-zero (the rates scale with v; at rest nothing moves)")
+    eq = equilibrium(pw)
+    if not eq.smooth:
+        raise ValueError(f"the equilibrium y = {eq.y:.6g} m lies at a contact jump: the "
+                         "field is discontinuous there and has no linearisation")
+    lo, hi = eq.branch
+    width = min(eq.y - lo, hi - eq.y)
+    h = min(1e-5, 0.05 * width)
+    if h < 1e-9:
+        raise ValueError(f"the smooth branch around the equilibrium is too narrow "
+                         f"({width:.3g} m) for a linearisation")
+    k = 1e-4
+
+    def rates_at(y, psi):
+        y, psi = _pose(y, psi)
+        _, r, st = _core.ycontact(pw._pair, np.ascontiguousarray(y.ravel()),
+                                  np.ascontiguousarray(psi.ravel()),
+                                  np.full(y.size, v))
+        _raise_bad(st, y, psi, "rolling rate")
+        return r
+
+    a, ea = _richardson(lambda p: rates_at(eq.y, p)[:, 3], 0.0, k)
+    b, eb = _richardson(lambda y: rates_at(y, 0.0)[:, 0], eq.y, h)
+    sig, _ = _richardson(lambda y: contact(pw, y, 0.0).roll, eq.y, h)
+    if sig == 0:
+        raise ValueError("the roll does not change with y at the equilibrium")
+    if not a * b < 0:
+        raise ValueError(f"the equilibrium y = {eq.y:.6g} m is not a centre (a b = {a * b:.3g}"
+                         " >= 0): no oscillation")
+    omega = math.sqrt(-a * b)
+    err = 0.5 * (ea / abs(a) + eb / abs(b))
+    return ProfileLinearisation(
+        v=v, y_eq=eq.y, a=a, b=b, omega=omega, wavelength=2 * math.pi * abs(v) / omega,
+        conicity=(omega / v) ** 2 * pw.r0 * pw.e0, roll_slope=sig, a01=b / sig, b10=a * sig,
+        y_range=(lo, hi), step=h, error=err)
