@@ -30,6 +30,32 @@ import numpy as np
 from ._reference import theta_from_y
 from ._tables import MAX_BYTES, read_table
 
+#: the profile model's range of lateral displacement and yaw (the contact with yaw is
+#: solved for |psi| < 0.2 rad; orbits exist up to 20 mm, flange contact comes first)
+PROFILE_Y_RANGE = 0.02
+PROFILE_PSI_RANGE = 0.2
+
+
+def _is_profile(g):
+    from ._profile_wheelset import ProfileWheelset
+    return isinstance(g, ProfileWheelset)
+
+
+def _geometry_line(g):
+    """One line naming the geometry, for the summary."""
+    if _is_profile(g):
+        return (f"profiles {g.description or 'wheel/rail'}: r0={g.r0:.6g} m, e0={g.e0:.6g} m, "
+                f"equilibrium y_eq={1e3 * g.equilibrium().y:.4g} mm")
+    return (f"h={g.h:.6g} (alpha={g.alpha:.6g} rad), d0={g.d0:g} m, R0={g.R0:g} m, "
+            f"r={g.r:g} m")
+
+
+def _geometry_dict(g):
+    if _is_profile(g):
+        return {"profiles": g.description, "R0": list(g.R0), "r0": g.r0, "e0": g.e0,
+                "inclination": list(g.inclination), "y_eq": g.equilibrium().y}
+    return {"alpha": g.alpha, "d0": g.d0, "R0": g.R0, "r": g.r}
+
 __all__ = ["compare", "prepare", "segment", "measure", "judge", "growth_per_cycle",
            "ComparisonResult", "Criterion", "Record", "Cycles", "Measurement",
            "DEFAULT_TOLERANCES"]
@@ -83,7 +109,7 @@ class ComparisonResult:
         Start cycles left out (a transient).
     n_cycles : int
         Cycles analysed.
-    geometry : Wheelset
+    geometry : Wheelset or ProfileWheelset
     v : float
         Mean forward speed [m/s].
     initial_state : dict
@@ -149,8 +175,7 @@ class ComparisonResult:
         """
         g = self.geometry
         lines = [f"wheelset compare: {self.source} against the exact solution",
-                 f"  geometry h={g.h:.6g} (alpha={g.alpha:.6g} rad), d0={g.d0:g} m, R0={g.R0:g} m, "
-                 f"r={g.r:g} m; mean speed {self.v:.6g} m/s",
+                 f"  geometry {_geometry_line(g)}; mean speed {self.v:.6g} m/s",
                  f"  {self.n_cycles} cycles analysed ({self.skipped_cycles} skipped at the start); "
                  f"lateral amplitude {1e3 * np.min(self.cycles['y_amplitude']):.4g}.."
                  f"{1e3 * np.max(self.cycles['y_amplitude']):.4g} mm; exact wavelength "
@@ -189,7 +214,7 @@ class ComparisonResult:
                 "growth_stderr": _num(self.growth_stderr),
                 "wavelength_error": _num(self.wavelength_error),
                 "skipped_cycles": self.skipped_cycles, "n_cycles": self.n_cycles,
-                "geometry": {"alpha": g.alpha, "d0": g.d0, "R0": g.R0, "r": g.r},
+                "geometry": _geometry_dict(g),
                 "v": self.v, "initial_state": self.initial_state,
                 "tolerances": self.tolerances, "notes": self.notes,
                 "derailment": self.derailment,
@@ -330,6 +355,12 @@ def _first_sample_inconsistent(t, cols):
 def _beyond_model(g, y, psi, theta):
     """Per sample: the reason it is outside the model's range ("" if inside)."""
     why = np.full(len(y), "", dtype=object)
+    if _is_profile(g):
+        why[np.abs(y) > PROFILE_Y_RANGE] = f"|y| > {1e3 * PROFILE_Y_RANGE:g} mm"
+        why[np.abs(psi) >= PROFILE_PSI_RANGE] = f"|psi| >= {PROFILE_PSI_RANGE:g} rad"
+        if theta is not None:
+            why[np.abs(theta) > 0.1] = "|theta| > 0.1 rad"
+        return why
     why[np.abs(y) > 0.5 * g.d0] = f"|y| > d0/2 = {0.5 * g.d0:g} m"
     why[np.abs(psi) >= g.psi_singular] = f"|psi| beyond the singular lines {g.psi_singular:.4g} rad"
     if theta is not None:
@@ -350,7 +381,7 @@ def prepare(table, g, v=None):
     Parameters
     ----------
     table : Table
-    g : Wheelset
+    g : Wheelset or ProfileWheelset
     v : float, optional
         Forward speed [m/s], used when the table has no ``x`` column.
 
@@ -439,6 +470,18 @@ def prepare(table, g, v=None):
 
 def _units_error(g, y, psi, theta):
     ymax = float(np.max(np.abs(y)))
+    if _is_profile(g):
+        pmax = float(np.max(np.abs(psi)))
+        if ymax > PROFILE_Y_RANGE:
+            return ValueError(f"lateral displacement up to |y| = {ymax:.4g} m is implausible for "
+                              f"a wheelset on real profiles (flange contact within a few mm; "
+                              f"the model covers |y| <= {1e3 * PROFILE_Y_RANGE:g} mm): wrong "
+                              "units? state them as y[mm] or '# units: y=mm'")
+        if pmax >= PROFILE_PSI_RANGE:
+            return ValueError(f"yaw up to |psi| = {pmax:.4g} rad is beyond the profile contact's "
+                              f"range ({PROFILE_PSI_RANGE:g} rad): wrong units? (psi[deg])")
+        return ValueError(f"roll up to |theta| = {float(np.max(np.abs(theta))):.4g} rad is "
+                          "implausible: wrong units? (theta[deg])")
     if ymax > 0.5 * g.d0:
         return ValueError(f"lateral displacement up to |y| = {ymax:.4g} m is implausible for "
                           f"this wheelset (semi-gauge d0 = {g.d0:g} m): wrong units? state "
@@ -562,7 +605,7 @@ def measure(rec, cyc, g):
     ----------
     rec : Record
     cyc : Cycles
-    g : Wheelset
+    g : Wheelset or ProfileWheelset
 
     Returns
     -------
@@ -586,6 +629,13 @@ def measure(rec, cyc, g):
         if rec.theta is not None:
             tamp[k], t0[k] = amp[2], at0[2]
     notes = []
+    if _is_profile(g):
+        lam_ex, psi_ex, th_ex = _profile_exact(g, yamp)
+        return Measurement(
+            wavelength=lam, wavelength_exact=lam_ex, wavelength_error=lam / lam_ex - 1.0,
+            y_amplitude=yamp, psi_amplitude=pamp, theta_amplitude=tamp,
+            psi_ratio_error=pamp / psi_ex - 1.0, theta_ratio_error=tamp / th_ex - 1.0,
+            psi_start=p0, theta_start=t0, samples=cyc.stop - cyc.start, notes=notes)
     try:
         with warnings.catch_warnings(record=True) as wl:
             warnings.simplefilter("always")
@@ -602,6 +652,38 @@ def measure(rec, cyc, g):
         psi_ratio_error=(pamp / yamp) / (np.asarray(oi.psi_max) / yamp) - 1.0,
         theta_ratio_error=(tamp / yamp) / (np.asarray(oi.theta_max) / yamp) - 1.0,
         psi_start=p0, theta_start=t0, samples=cyc.stop - cyc.start, notes=notes)
+
+
+def _profile_exact(g, yamp):
+    """The exact orbits of a profile wheelset at the cycles' amplitudes: wavelength,
+    and the yaw and roll amplitudes as the record's are measured.
+
+    Real profiles give far from sinusoidal cycles (the yaw rate jumps with the
+    contact), so the exact orbit goes through the same 3-harmonic fit as the
+    record: the orbit whose fitted lateral amplitude is the cycle's (one
+    correction of the amplitude from a first orbit), and its fitted yaw and
+    roll amplitudes.  Returns (wavelength, psi amplitude, theta amplitude),
+    each scaled to the cycle's fitted lateral amplitude.
+    """
+    from ._profile_orbits import orbit_samples
+
+    def fitted(amps):
+        out = []
+        for s, y, psi, roll, lam in orbit_samples(g, amps, 256):
+            amp, _ = _harmonic_amplitudes(2 * math.pi * s / lam, np.column_stack([y, psi, roll]))
+            out.append((lam, *amp))
+        return np.array(out)
+
+    try:
+        first = fitted(yamp)
+        a1 = yamp * yamp / first[:, 1]
+        ex = fitted(a1)
+    except ValueError as exc:
+        raise ValueError(f"the lateral amplitudes ({1e3 * yamp.min():.4g}..{1e3 * yamp.max():.4g}"
+                         f" mm) have no exact single-contact orbit for these profiles: {exc}") \
+            from None
+    scale = yamp / ex[:, 1]
+    return ex[:, 0], ex[:, 2] * scale, ex[:, 3] * scale
 
 
 def _auto_skip(m, tol):
@@ -662,7 +744,7 @@ def judge(rec, cyc, m, g, tol, skip_cycles="auto"):
     rec : Record
     cyc : Cycles
     m : Measurement
-    g : Wheelset
+    g : Wheelset or ProfileWheelset
     tol : dict
         ``wavelength``, ``growth``, ``phase`` [deg], ``amplitude``.
     skip_cycles : int or "auto"
@@ -763,7 +845,9 @@ def _phase_drift(rec, cyc, m, g, skip, notes):
         how = "the file's first sample"
         if rec.first_sample_skipped:
             how = "the file's second sample (the first is inconsistent)"
-        if th0 is None:
+        if th0 is None and _is_profile(g):
+            th0 = math.nan      # the profile state is (y, psi): the roll is solved
+        elif th0 is None:
             try:
                 th0 = theta_from_y(g, psi0, y0)
                 how += " (theta0 from y0 by inverting g.position)"
@@ -771,13 +855,17 @@ def _phase_drift(rec, cyc, m, g, skip, notes):
                 th0 = 0.0
     else:
         s0 = float(cyc.up[skip])
-        psi0 = float(m.psi_start[skip])
+        psi0, y0 = float(m.psi_start[skip]), 0.0
         th0 = float(m.theta_start[skip]) if theta is not None else 0.0
         how = f"the upward zero crossing of y starting cycle {skip} (y = 0, so theta0 = 0)" \
             if theta is None else f"the upward zero crossing of y starting cycle {skip}"
     init = {"x": s0 + rec.x0, "psi0": psi0, "theta0": th0, "from": how}
+    if _is_profile(g):
+        init["y0_data"] = y0
     n = cyc.n - skip
     drift = np.full(n, math.nan)
+    if _is_profile(g):
+        return _profile_phase_drift(rec, cyc, m, g, skip, notes, s0, init)
     try:
         span = float(s[-1] - s0) + 2 * float(np.max(lam))
         tr = g.simulate(psi0, th0, (0.0, span), 1.0, rtol=1e-10, atol=1e-13,
@@ -804,6 +892,56 @@ def _phase_drift(rec, cyc, m, g, skip, notes):
     return drift, init
 
 
+def _exact_up_crossings(g, y0, psi0, span):
+    """Upward zero crossings of y on the exact profile motion from (y0, psi0), in
+    [0, span] of track: the motion is periodic (reversible, closed orbit), so one
+    crossing located by Brent's method and the wavelength give them all."""
+    from scipy.optimize import brentq
+    tr = g.simulate(y0, psi0, 1.0, np.array([0.0]))
+    lam = float(tr.wavelength)
+    s = np.linspace(0.0, lam, 257)
+    y = g.simulate(y0, psi0, 1.0, s).y
+    up = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
+    if up.size == 0:
+        return np.empty(0), lam
+    k = int(up[0])
+
+    def yat(x):
+        return float(g.simulate(y0, psi0, 1.0, np.array([x])).y[0])
+    sc = brentq(yat, s[k], s[k + 1], xtol=1e-12 * lam, rtol=1e-15) if y[k + 1] != 0 else s[k + 1]
+    return sc + lam * np.arange(int(span // lam) + 2), lam
+
+
+def _profile_phase_drift(rec, cyc, m, g, skip, notes, s0, init):
+    """:func:`_phase_drift` for a profile wheelset: the exact motion from the same
+    (y, psi), whose roll the contact fixes."""
+    n = cyc.n - skip
+    drift = np.full(n, math.nan)
+    y0 = init.pop("y0_data")
+    init["theta0"] = None
+    init["from"] = init["from"].replace(" (y = 0, so theta0 = 0)", " (y = 0)")
+    try:
+        span = float(rec.s[-1] - s0) + 2 * float(np.max(m.wavelength))
+        ex, lam_e = _exact_up_crossings(g, y0, init["psi0"], span)
+        if ex.size >= 2:
+            ex = ex + s0
+            j = np.arange(len(ex), dtype=float)
+            xs = cyc.up[skip:skip + n]
+            ph_e = np.interp(xs, ex, j)
+            lo, hi = xs < ex[0], xs > ex[-1]
+            ph_e[lo] = (xs[lo] - ex[0]) / lam_e
+            ph_e[hi] = j[-1] + (xs[hi] - ex[-1]) / lam_e
+            n0 = round(float(ph_e[0]))
+            drift = 360.0 * (ph_e - n0 - np.arange(len(xs)))
+        else:
+            notes.append("phase drift not evaluated: the exact motion from the start state does "
+                         "not cross y = 0")
+    except ValueError as exc:
+        notes.append(f"phase drift not evaluated: {exc}")
+    init["y0"] = float(y0)
+    return drift, init
+
+
 def compare(data_or_path, geometry, v=None, *, tol_wavelength=None, tol_growth=None,
             tol_phase=None, tol_amplitude=None, skip_cycles="auto", units=None,
             max_bytes=MAX_BYTES):
@@ -820,8 +958,14 @@ def compare(data_or_path, geometry, v=None, *, tol_wavelength=None, tol_growth=N
         (preferred for wavelengths: copes with a varying speed) and
         ``theta`` [rad]; see :func:`read_table` for files and units.
         Samples may be unevenly spaced and noisy.
-    geometry : Wheelset
-        The wheelset the other code simulated.
+    geometry : Wheelset or ProfileWheelset
+        The wheelset the other code simulated: a bicone, or real profiles
+        (:meth:`Wheelset.from_profiles`).  For profiles the exact orbit of
+        each cycle is the one through ``(y_eq + A, 0)``, ``A`` the cycle's
+        half peak-to-peak lateral amplitude and ``y_eq`` the equilibrium
+        (0 for a symmetric pair), its yaw and roll amplitudes half their
+        peak-to-peak, and the phase reference the exact motion from the
+        record's ``(y, psi)`` (the roll is solved by the contact).
     v : float, optional
         Forward speed [m/s]; needed only if there is no ``x`` column
         (then ``x = v t``).
@@ -855,7 +999,7 @@ def compare(data_or_path, geometry, v=None, *, tol_wavelength=None, tol_growth=N
         Bad input: missing columns, too few cycles or samples, implausible
         units, amplitudes without a closed exact orbit, ...
     TypeError
-        ``geometry`` is not a Wheelset.
+        ``geometry`` is not a Wheelset or a ProfileWheelset.
 
     Examples
     --------
@@ -868,8 +1012,9 @@ def compare(data_or_path, geometry, v=None, *, tol_wavelength=None, tol_growth=N
     True
     """
     from . import Wheelset
-    if not isinstance(geometry, Wheelset):
-        raise TypeError("geometry must be a wheelset.Wheelset")
+    if not (isinstance(geometry, Wheelset) or _is_profile(geometry)):
+        raise TypeError("geometry must be a wheelset.Wheelset or a ProfileWheelset "
+                        "(Wheelset.from_profiles)")
     g = geometry
     tol = dict(DEFAULT_TOLERANCES)
     for k, val in (("wavelength", tol_wavelength), ("growth", tol_growth), ("phase", tol_phase),

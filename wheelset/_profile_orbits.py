@@ -272,6 +272,26 @@ def orbit(pw, n=256, *, y_max, rtol=1e-10, atol=1e-13, max_jumps=1000):
         jump_to=sign * jumps[:, 5] - taping[side])
 
 
+def orbit_samples(pw, amplitudes, n, *, workers=None, rtol=1e-10, atol=1e-13, max_jumps=1000):
+    """For each amplitude, ``(s, y, psi, roll, wavelength)`` of the orbit once
+    round at ``n`` samples, without the refinement of the extremes (for
+    :func:`wheelset.compare`); on threads (the core releases the GIL)."""
+    amps = _amplitudes(amplitudes).ravel()
+    wavelength(pw, amps, rtol=rtol, atol=atol, max_jumps=max_jumps)   # errors name the amplitude
+
+    def one(a):
+        lam = float(wavelength(pw, float(a), rtol=rtol, atol=atol, max_jumps=max_jumps))
+        s = np.linspace(0.0, lam, n, endpoint=False)
+        x, tab, _, _ = _run(pw, centre_start(pw, float(a)), s, rtol, atol, max_jumps)
+        return s, x[:, 0].copy(), x[:, 1].copy(), tab[:, 0].copy(), lam
+
+    nw = min(workers or os.cpu_count() or 1, amps.size)
+    if nw <= 1:
+        return [one(a) for a in amps]
+    with ThreadPoolExecutor(nw) as ex:
+        return list(ex.map(one, amps))
+
+
 @dataclass(frozen=True, repr=False)
 class ProfilePhasePortrait:
     """Several closed orbits of a profile wheelset in the ``(y, psi)`` plane.
