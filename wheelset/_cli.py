@@ -103,18 +103,42 @@ def _profile_options(p):
                      help="rolling radius at the taping line [m] (0.46)")
 
 
-def _profile_wheelsets(args):
+_PROFILE_KEYS = ("wheel", "rail", "inclination", "gauge", "flange_back", "wheel_radius")
+_BICONE_KEYS = ("conicity", "alpha", "alpha_deg", "d0", "R0", "r")
+
+
+def _profile_spec(args):
+    """The profile options as given (None: no profile option)."""
+    if all(getattr(args, k, None) is None for k in _PROFILE_KEYS):
+        return None
+    return {"wheel": args.wheel or "S1002", "rail": args.rail or "60E1",
+            "inclination": 1 / 40 if args.inclination is None else args.inclination,
+            "gauge": args.gauge or 1.435, "flange_back": args.flange_back or 1.360,
+            "R0": args.wheel_radius or 0.46}
+
+
+def _not_both(args):
+    """Bicone geometry options and profile options describe different wheelsets."""
+    bic = [k for k in _BICONE_KEYS if getattr(args, k, None) is not None]
+    prof = [k for k in _PROFILE_KEYS if getattr(args, k, None) is not None]
+    if bic and prof:
+        name = lambda k: "--" + k.replace("_", "-")
+        raise UsageError(f"give either bicone options ({', '.join(map(name, bic))}) or profile "
+                         f"options ({', '.join(map(name, prof))}), not both: they describe "
+                         "different wheelsets")
+
+
+def _profile_wheelsets(args, spec=None):
     """The report's profile wheelsets from the options, or None for the default."""
     from . import Wheelset
     from ._profile_report import resolve_profile
-    if all(getattr(args, k) is None for k in ("wheel", "rail", "inclination", "gauge",
-                                              "flange_back", "wheel_radius")):
+    spec = spec if spec is not None else _profile_spec(args)
+    if spec is None:
         return None
-    wspec, rspec = args.wheel or "S1002", args.rail or "60E1"
-    inc = 1 / 40 if args.inclination is None else args.inclination
-    for opt, spec, names in (("--wheel", wspec, "S1002"), ("--rail", rspec, "60E1")):
-        if spec.strip().upper() not in (names, "UIC60") and not os.path.exists(spec):
-            raise UsageError(f"{opt} {spec}: neither a built-in profile ({names}) nor an "
+    wspec, rspec, inc = str(spec["wheel"]), str(spec["rail"]), spec["inclination"]
+    for opt, given, names in (("--wheel", wspec, "S1002"), ("--rail", rspec, "60E1")):
+        if given.strip().upper() not in (names, "UIC60") and not os.path.exists(given):
+            raise UsageError(f"{opt} {given}: neither a built-in profile ({names}) nor an "
                              "existing file (profile file not found)")
     try:
         wheel = resolve_profile(wspec, "wheel")
@@ -124,10 +148,8 @@ def _profile_wheelsets(args):
     except (ValueError, OSError) as exc:
         raise UsageError(f"cannot read the profile: {exc}") from None
     try:
-        ws = Wheelset.from_profiles(wheel, rail, inclination=inc,
-                                    gauge=args.gauge or 1.435,
-                                    flange_back=args.flange_back or 1.360,
-                                    R0=args.wheel_radius or 0.46)
+        ws = Wheelset.from_profiles(wheel, rail, inclination=inc, gauge=spec["gauge"],
+                                    flange_back=spec["flange_back"], R0=spec["R0"])
     except (ValueError, TypeError) as exc:
         raise UsageError(f"cannot place the profiles: {exc}") from None
     label = f"{os.path.basename(str(wspec))} / {os.path.basename(str(rspec))}" + \
@@ -190,12 +212,15 @@ def _build_parser():
     fp.add_argument("--speed", "-v", type=_positive("--speed"), default=DEFAULT_SPEED,
                     help="forward speed [m/s] (default 30)")
     fp.add_argument("--psi0", type=_real("--psi0"), default=None, help="initial yaw [rad]")
-    fp.add_argument("--theta0", type=_real("--theta0"), default=None, help="initial roll theta [rad] (the paper's pitch)")
+    fp.add_argument("--theta0", type=_real("--theta0"), default=None,
+                    help="initial roll theta [rad] (the paper's pitch; bicone only: for "
+                         "profiles the contact fixes the roll)")
     fp.add_argument("--y0", type=_real("--y0"), default=None,
-                    help="initial lateral position [m] (sets theta0 from psi0 and y0)")
+                    help="initial lateral position [m] (bicone: sets theta0 from psi0 and y0)")
     fp.add_argument("--y-max", type=_positive("--y-max"), default=3e-3,
                     help="if no initial state is given: start at the lateral extremum of the "
-                         "orbit with this amplitude [m] (default 0.003)")
+                         "orbit with this amplitude [m] (default 0.003; for profiles measured "
+                         "from the equilibrium)")
     dur = fp.add_mutually_exclusive_group()
     dur.add_argument("--periods", type=_positive("--periods"), default=None,
                      help="length in periods (default 10)")
@@ -205,6 +230,7 @@ def _build_parser():
                     help="number of samples, 10 to 10000000 (default 200 per period)")
     fp.add_argument("--rtol", type=_positive("--rtol"), default=1e-11, help="integrator rtol")
     _geometry_options(fp)
+    _profile_options(fp)
 
     cp = sub.add_parser("compare", help="compare a time history from another code with the "
                                         "exact solution; exit 1 if a tolerance fails")
@@ -231,6 +257,7 @@ def _build_parser():
     cp.add_argument("--json", dest="json_out", default=None,
                     help="write the result as JSON to this file")
     _geometry_options(cp)
+    _profile_options(cp)
 
     # fleet: wheelset.fleet owns the options and the command
     from . import fleet
@@ -286,8 +313,16 @@ def _cmd_report(args):
 # ---------------------------------------------------------------- reference
 def _cmd_reference(args):
     from . import mbs as cmp
-    geoms = _geometries(args)
-    g = geoms[0] if geoms else None
+    _not_both(args)
+    spec = _profile_spec(args)
+    if spec is not None:
+        if args.theta0 is not None:
+            raise UsageError("--theta0 is for the bicone: a profile wheelset's state is "
+                             "(y, psi), its roll is solved by the contact (give --y0, --psi0)")
+        g = _profile_wheelsets(args, spec)[0][1]
+    else:
+        geoms = _geometries(args)
+        g = geoms[0] if geoms else None
     if g is None:
         from . import standard_gauge
         g = standard_gauge(0.2)
@@ -298,9 +333,17 @@ def _cmd_reference(args):
         raise UsageError(f"--samples must be between 10 and {cmp.MAX_SAMPLES}, "
                          f"got {args.samples}")
     try:
-        data, meta = cmp.reference_trajectory(
-            g, v=args.speed, psi0=args.psi0, theta0=args.theta0, y0=args.y0, y_max=args.y_max,
-            periods=args.periods, duration=args.duration, samples=args.samples, rtol=args.rtol)
+        if spec is not None:
+            from ._reference import profile_reference_trajectory
+            data, meta = profile_reference_trajectory(
+                g, v=args.speed, psi0=args.psi0, y0=args.y0, y_max=args.y_max,
+                periods=args.periods, duration=args.duration, samples=args.samples,
+                rtol=args.rtol, spec=spec)
+        else:
+            data, meta = cmp.reference_trajectory(
+                g, v=args.speed, psi0=args.psi0, theta0=args.theta0, y0=args.y0,
+                y_max=args.y_max, periods=args.periods, duration=args.duration,
+                samples=args.samples, rtol=args.rtol)
     except ValueError as exc:
         raise UsageError(f"cannot compute the reference trajectory: {exc}") from None
     _atomic_write(args.out, lambda tmp: cmp.write_table(tmp, data, meta, fmt=ext[1:]))
@@ -311,7 +354,9 @@ def _cmd_reference(args):
 # ------------------------------------------------------------------ compare
 def _cmd_compare(args):
     from . import mbs as cmp
-    geoms = _geometries(args)
+    _not_both(args)
+    spec = _profile_spec(args)
+    geoms = None if spec is not None else _geometries(args)
     max_bytes = cmp.MAX_BYTES if args.max_bytes is None else args.max_bytes
     if max_bytes <= 0:
         raise UsageError(f"--max-bytes must be a positive number of bytes, got {max_bytes}")
@@ -319,11 +364,25 @@ def _cmd_compare(args):
         table = cmp.read_table(args.file, units=args.units, max_bytes=max_bytes)
     except (OSError, ValueError) as exc:
         raise UsageError(f"cannot read {args.file}: {exc}") from None
-    if geoms is None:
+    if spec is not None:
+        g = _profile_wheelsets(args, spec)[0][1]
+    elif geoms is None:
         g = cmp.geometry_from_metadata(table.metadata)
+        meta_spec = table.metadata.get("profiles") if isinstance(table.metadata, dict) else None
+        if g is None and isinstance(meta_spec, dict):
+            try:
+                g = _profile_wheelsets(args, dict(
+                    wheel=meta_spec["wheel"], rail=meta_spec["rail"],
+                    inclination=float(meta_spec["inclination"]),
+                    gauge=float(meta_spec["gauge"]), flange_back=float(meta_spec["flange_back"]),
+                    R0=float(meta_spec["R0"])))[0][1]
+            except (KeyError, TypeError, ValueError):
+                raise UsageError("the file's 'profiles' metadata is incomplete: give the "
+                                 "profile options (--wheel, --rail, --inclination)") from None
         if g is None:
-            raise UsageError("no geometry: give --conicity (or --alpha) and --d0, --R0, --r "
-                             "(the file has no wheelset geometry metadata)")
+            raise UsageError("no geometry: give --conicity (or --alpha) and --d0, --R0, --r, "
+                             "or --wheel/--rail/--inclination for real profiles (the file has "
+                             "no wheelset geometry metadata)")
     else:
         g = geoms[0]
     skip = args.skip_cycles

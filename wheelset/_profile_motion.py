@@ -306,7 +306,7 @@ def simulate(pw, y0, psi0, v, t, *, rtol=1e-10, atol=1e-13, max_jumps=100000):
     x, tab, lam, jumps, st = _core.ysimulate(pw._pair, y0, psi0, s, rtol, atol, max_jumps)
     if st < 0:
         raise ValueError(f"no kinematic motion from y0 = {y0:.6g} m, psi0 = {psi0:.6g} rad: "
-                         f"{_why(st)}")
+                         f"{_why(st)}" + _flange_note(pw, abs(y0)))
     con = _unpack(pw, tab, x[:, 0], x[:, 1], np.zeros(t.size, dtype=np.intc))
     taping = np.asarray(pw.taping_axial)
     side = jumps[:, 3].astype(np.intp)
