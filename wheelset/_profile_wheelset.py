@@ -400,7 +400,8 @@ class ProfileWheelset:
             > 0 and at most 20 mm.
         method : {"en15302", "exact"}
             ``"exact"``: ``(2 pi / lambda)^2 r0 e0`` from the exact 3D
-            kinematic wavelength of :meth:`wavelength` (``e0`` half the
+            kinematic wavelength of :meth:`wavelength` (amplitude measured
+            from the :meth:`equilibrium`; ``e0`` half the
             distance between the contact points at rest, ``r0`` the rolling
             radius at rest).
             ``"en15302"``: the EN 15302 integration method.  The wheelset's
@@ -490,6 +491,13 @@ class ProfileWheelset:
             the contact ahead of the axle's vertical plane and the branch
             (``flange``: contact angle above 45 degrees).
 
+        Raises
+        ------
+        ValueError
+            Non-finite input, ``|psi| >= 0.2``, or a pose where both wheels
+            cannot touch (derailed, or the contact iteration failed), naming
+            the first such pose and how many there are.
+
         Notes
         -----
         The rail is prismatic, so the gap of a wheel point depends only on
@@ -507,10 +515,26 @@ class ProfileWheelset:
     def rates(self, y, psi, v):
         """Rates of rolling without slip at ``(y, psi)`` and forward speed ``v``.
 
+        Parameters
+        ----------
+        y : array_like
+            Lateral displacement of the centre [m].
+        psi : array_like
+            Yaw [rad], ``|psi| < 0.2``.
+        v : array_like
+            Forward speed [m/s], finite; ``y, psi, v`` broadcast together.
+
         Returns
         -------
         tuple of ndarray
             ``(dpsi/dt, dtheta/dt, dphi/dt, dy/dt, dz/dt)`` [rad/s, m/s].
+
+        Raises
+        ------
+        ValueError
+            Non-finite input, ``|psi| >= 0.2``, no contact at a pose, or a
+            pose where the line through the contact points gives no finite
+            rolling rate.
 
         Notes
         -----
@@ -529,12 +553,27 @@ class ProfileWheelset:
         Parameters
         ----------
         y_max : float or array_like
-            Lateral position at which the yaw is zero [m], in (0, 0.02]: the
-            amplitude of the orbit for a symmetric pair.
+            Lateral amplitude [m], in (0, 0.02], measured from the
+            equilibrium ``y_eq`` (:meth:`equilibrium`; 0 for a symmetric
+            pair): the orbit passes through ``(y_eq + y_max, psi = 0)``.
         rtol, atol : float, optional
             Integrator tolerances on ``(y, psi)``.
         max_jumps : int, optional
             More contact jumps on the half orbit stop with an error.
+
+        Returns
+        -------
+        numpy.float64 or ndarray
+            Wavelength [m], shaped like ``y_max``.
+
+        Raises
+        ------
+        ValueError
+            An amplitude outside (0, 0.02]; bad tolerances; an orbit that
+            reaches persistent flange or two-point contact, loses contact or
+            does not close (the message names the cause and, where it
+            applies, the flange contact at zero yaw); a pair with no stable
+            centre.
 
         Notes
         -----
@@ -552,7 +591,27 @@ class ProfileWheelset:
                                           max_jumps=max_jumps)
 
     def period(self, v, y_max, **kw):
-        """Period ``wavelength(y_max) / |v|`` [s]."""
+        """Period ``wavelength(y_max) / |v|`` [s].
+
+        Parameters
+        ----------
+        v : float or array_like
+            Forward speed [m/s], finite and non-zero.
+        y_max : float or array_like
+            Amplitude from the equilibrium [m], as :meth:`wavelength`.
+        **kw
+            ``rtol``, ``atol``, ``max_jumps`` of :meth:`wavelength`.
+
+        Returns
+        -------
+        numpy.float64 or ndarray
+            Period [s], broadcast over ``v`` and ``y_max``.
+
+        Raises
+        ------
+        ValueError
+            ``v`` zero or not finite; as :meth:`wavelength`.
+        """
         from . import _profile_motion
         return _profile_motion.period(self, v, y_max, **kw)
 
@@ -568,8 +627,35 @@ class ProfileWheelset:
         orbit: the half orbit between two crossings is integrated once and
         every sample is mapped onto it, so the phase error does not grow
         with the span beyond that of the wavelength (about 1e-8 relative).
-        Returns a :class:`ProfileTrajectory` with the contact at every
-        sample and the jumps.
+
+        Parameters
+        ----------
+        y0 : float
+            Initial lateral displacement [m].
+        psi0 : float
+            Initial yaw [rad], ``|psi0| < 0.2``.
+        v : float
+            Forward speed [m/s], > 0 (run backwards by mirroring ``psi``).
+        t : array_like
+            Sample times [s], finite, non-decreasing, >= 0.
+        rtol, atol : float, optional
+            Integrator tolerances on ``(y, psi)``.
+        max_jumps : int, optional
+            More contact jumps stop with an error.
+
+        Returns
+        -------
+        ProfileTrajectory
+            ``t, x, y, psi``, the contact at every sample (roll, height,
+            contact points, ...), the orbit's wavelength and the jumps.
+
+        Raises
+        ------
+        ValueError
+            Bad input (naming the parameter); a motion that does not cross
+            ``psi = 0`` within 100 m (not an oscillation), reaches
+            persistent flange or two-point contact or loses contact (the
+            message names the cause).
         """
         from . import _profile_motion
         return _profile_motion.simulate(self, y0, psi0, v, t, rtol=rtol, atol=atol,

@@ -12,12 +12,14 @@ One public namespace over three single-concern modules:
 """
 from ._compare import (DEFAULT_TOLERANCES, ComparisonResult, Criterion, Cycles, Measurement,
                        Record, compare, growth_per_cycle, judge, measure, prepare, segment)
-from ._reference import MAX_SAMPLES, reference_trajectory, theta_from_y
+from ._reference import (MAX_SAMPLES, profile_reference_trajectory, reference_trajectory,
+                         theta_from_y)
 from ._tables import (COLUMNS, MAX_BYTES, SI_UNITS, Table, geometry_from_metadata, read_table,
                       write_table)
 
 __all__ = ["compare", "prepare", "segment", "measure", "judge", "growth_per_cycle",
            "ComparisonResult", "Criterion", "Record", "Cycles", "Measurement", "Table",
-           "read_table", "write_table", "reference_trajectory", "geometry_from_metadata",
+           "read_table", "write_table", "reference_trajectory", "profile_reference_trajectory",
+           "geometry_from_metadata",
            "theta_from_y", "DEFAULT_TOLERANCES", "MAX_BYTES", "MAX_SAMPLES", "COLUMNS",
            "SI_UNITS"]
