@@ -222,3 +222,14 @@ def test_symmetric_pair_equilibrium_is_zero(s1002, pbicone):
         eq = pw.equilibrium()
         assert eq.y == 0.0 and eq.symmetric and eq.smooth
         assert abs(float(pw.delta_r(0.0))) < 1e-15
+
+
+def test_bracketed_root_against_brentq_and_a_jump():
+    from wheelset._profile_orbits import bracketed_root
+    f = lambda x: math.cos(x) - x
+    assert abs(bracketed_root(f, 0.0, 1.0) - brentq(f, 0.0, 1.0, xtol=1e-16)) < 1e-15
+    # a sign change by a jump, as delta_r at a contact jump: the root is the jump
+    assert abs(bracketed_root(lambda x: 1.0 if x > 0.3 else -1.0, 0.0, 1.0, xtol=1e-13)
+               - 0.3) < 1e-12
+    with pytest.raises(ValueError, match="no sign change"):
+        bracketed_root(f, 0.0, 0.5)

@@ -896,7 +896,7 @@ def _exact_up_crossings(g, y0, psi0, span):
     """Upward zero crossings of y on the exact profile motion from (y0, psi0), in
     [0, span] of track: the motion is periodic (reversible, closed orbit), so one
     crossing located by Brent's method and the wavelength give them all."""
-    from scipy.optimize import brentq
+    from ._profile_orbits import bracketed_root
     tr = g.simulate(y0, psi0, 1.0, np.array([0.0]))
     lam = float(tr.wavelength)
     s = np.linspace(0.0, lam, 257)
@@ -908,7 +908,7 @@ def _exact_up_crossings(g, y0, psi0, span):
 
     def yat(x):
         return float(g.simulate(y0, psi0, 1.0, np.array([x])).y[0])
-    sc = brentq(yat, s[k], s[k + 1], xtol=1e-12 * lam, rtol=1e-15) if y[k + 1] != 0 else s[k + 1]
+    sc = bracketed_root(yat, s[k], s[k + 1], y[k], y[k + 1], xtol=1e-12 * lam)
     return sc + lam * np.arange(int(span // lam) + 2), lam
 
 

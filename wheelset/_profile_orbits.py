@@ -100,11 +100,56 @@ def _ydot_per_psi_sign(pw, y0):
     return math.copysign(1.0, r[0, 3] - r[1, 3])
 
 
-def _brent(f, a, b, xtol=1e-16, maxiter=200):
-    """A root of f in [a, b] with f(a) f(b) < 0 (a jump of f across zero is found as well)."""
-    from scipy.optimize import brentq
-    return brentq(lambda x: float(f(x)), a, b, xtol=xtol, rtol=4 * np.finfo(float).eps,
-                  maxiter=maxiter)
+def bracketed_root(f, a, b, fa=None, fb=None, *, xtol=1e-16, maxiter=200):
+    """A root of the scalar function ``f`` in ``[a, b]``, ``f(a) f(b) <= 0``.
+
+    Brent's method (inverse quadratic interpolation, secant, bisection when
+    they do not shrink the bracket fast enough), in the form of SciPy's
+    ``brentq``: it converges also where ``f`` jumps across zero (a contact
+    jump; the root is then the jump).  Stops when the bracket is below
+    ``xtol`` plus a few ulps.  (SciPy is not a dependency of the package.)
+    """
+    rtol = 4 * np.finfo(float).eps
+    xpre, xcur = float(a), float(b)
+    fpre = float(f(xpre)) if fa is None else float(fa)
+    fcur = float(f(xcur)) if fb is None else float(fb)
+    if not (math.isfinite(fpre) and math.isfinite(fcur)) or fpre * fcur > 0:
+        raise ValueError(f"no sign change of the function on [{a:.17g}, {b:.17g}]")
+    if fpre == 0:
+        return xpre
+    if fcur == 0:
+        return xcur
+    xblk = fblk = spre = scur = 0.0
+    for _ in range(maxiter):
+        if fpre != 0 and fcur != 0 and (fpre < 0) != (fcur < 0):
+            xblk, fblk = xpre, fpre
+            spre = scur = xcur - xpre
+        if abs(fblk) < abs(fcur):
+            xpre, xcur, xblk = xcur, xblk, xcur
+            fpre, fcur, fblk = fcur, fblk, fcur
+        delta = 0.5 * (xtol + rtol * abs(xcur))
+        sbis = 0.5 * (xblk - xcur)
+        if fcur == 0 or abs(sbis) < delta:
+            return xcur
+        if abs(spre) > delta and abs(fcur) < abs(fpre):
+            if xpre == xblk:        # secant
+                stry = -fcur * (xcur - xpre) / (fcur - fpre)
+            else:                   # inverse quadratic interpolation
+                dpre = (fpre - fcur) / (xpre - xcur)
+                dblk = (fblk - fcur) / (xblk - xcur)
+                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
+            if 2 * abs(stry) < min(abs(spre), 3 * abs(sbis) - delta):
+                spre, scur = scur, stry
+            else:
+                spre = scur = sbis
+        else:
+            spre = scur = sbis
+        xpre, fpre = xcur, fcur
+        xcur += scur if abs(scur) > delta else (delta if sbis > 0 else -delta)
+        fcur = float(f(xcur))
+        if not math.isfinite(fcur):
+            raise ValueError(f"the function is not finite at {xcur:.17g}")
+    return xcur
 
 
 def equilibrium(pw):
@@ -133,7 +178,7 @@ def equilibrium(pw):
         cand = np.flatnonzero(down)
         i = int(cand[np.argmin(np.abs(0.5 * (grid[cand] + grid[cand + 1])))])
         a, b = float(grid[i]), float(grid[i + 1])
-        y_eq = b if fg[i + 1] == 0 else _brent(f, a, b)
+        y_eq = bracketed_root(f, a, b, fg[i], fg[i + 1])
         # at a jump, delta_r changes sign by jumping: the root is the jump
         near = cg_jumps[np.abs(cg_jumps - y_eq) < 1e-8]
         smooth = near.size == 0
