@@ -233,3 +233,15 @@ def test_bracketed_root_against_brentq_and_a_jump():
                - 0.3) < 1e-12
     with pytest.raises(ValueError, match="no sign change"):
         bracketed_root(f, 0.0, 0.5)
+
+
+def test_pair_without_a_centre():
+    # radii 10 mm apart: delta_r keeps its sign up to the flange
+    pw = _asym(1e-2)
+    with pytest.raises(ValueError, match="no stable centre"):
+        pw.equilibrium()
+    with pytest.raises(ValueError, match="no stable centre"):
+        pw.wavelength(2e-3)
+    # 5 mm apart: the centre moves onto the flange root (contact angle 27 degrees)
+    eq = _asym(5e-3).equilibrium()
+    assert 7e-3 < eq.y < 8e-3

@@ -189,6 +189,11 @@ def equilibrium(pw):
     branch = (float(lo.max()) if lo.size else y_eq - EQ_SEARCH,
               float(hi.min()) if hi.size else y_eq + EQ_SEARCH)
     c = contact(pw, y_eq, 0.0)
+    if np.any(c.flange):
+        ang = float(np.degrees(np.max(c.contact_angle)))
+        raise ValueError(f"the equilibrium y = {y_eq:.6g} m lies in flange contact (contact "
+                         f"angle {ang:.3g} degrees): the pair steers the wheelset onto a flange, "
+                         "where the single-point kinematic model ends")
     eq = ProfileEquilibrium(y=float(y_eq), roll=float(c.roll), z=float(c.z), branch=branch,
                             smooth=bool(smooth), symmetric=bool(sym))
     pw._equilibrium_cache = eq

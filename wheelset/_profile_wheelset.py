@@ -718,7 +718,7 @@ class ProfileWheelset:
         ------
         ValueError
             No stable centre within +-8 mm (``delta_r`` does not restore the
-            wheelset towards a centre).
+            wheelset towards a centre), or the centre lies in flange contact.
 
         Notes
         -----
