@@ -43,6 +43,13 @@ def _asym(dR):
                                            R0=(0.46, 0.46 + dR))
 
 
+def _other_wheel(eps):
+    """The right wheel a little more hollow: height + eps * lateral^2 [eps in 1/m]."""
+    w = P.s1002()
+    wr = P.Wheel(w.lateral, w.height + eps * np.asarray(w.lateral) ** 2, name="hollowed")
+    return wheelset.Wheelset.from_profiles(w, P.rail_60e1(), inclination=1 / 40, wheel_right=wr)
+
+
 # ------------------------------------------------------------------ position
 def test_position_inverts_bicone_closed_form(bicone, pbicone):
     psi, theta = np.meshgrid(np.linspace(-0.03, 0.03, 7), np.linspace(-2e-3, 2e-3, 7))
@@ -183,9 +190,9 @@ def test_s1002_linearise_is_the_small_amplitude_limit(s1002):
 
 
 # ---------------------------------------------------------- asymmetric pairs
-@pytest.mark.parametrize("dR", [1e-5, 1e-6])
-def test_asymmetric_equilibrium_is_the_root_of_delta_r(dR):
-    pw = _asym(dR)
+@pytest.mark.parametrize("make, size", [(_asym, 1e-5), (_asym, 1e-6), (_other_wheel, 1e-2)])
+def test_asymmetric_equilibrium_is_the_root_of_delta_r(make, size):
+    pw = make(size)
     eq = pw.equilibrium()
     assert not eq.symmetric and eq.smooth
     ref = brentq(lambda y: float(pw.contact_geometry(np.array([y])).delta_r[0]), -2e-4, 2e-4,
@@ -198,11 +205,14 @@ def test_asymmetric_equilibrium_is_the_root_of_delta_r(dR):
     assert abs(o.y_start - o.y_max - o.y_eq) < 1e-15
 
 
-def test_asymmetric_wavelength_tends_to_symmetric(s1002):
+@pytest.mark.parametrize("make, sizes", [(_asym, (1e-5, 1e-6, 1e-7)),
+                                         (_other_wheel, (1e-2, 1e-3, 1e-4))])
+def test_asymmetric_wavelength_tends_to_symmetric(s1002, make, sizes):
     lam0 = float(s1002.wavelength(3e-3))
-    diffs = [abs(float(_asym(dR).wavelength(3e-3)) / lam0 - 1) for dR in (1e-5, 1e-6, 1e-7)]
+    diffs = [abs(float(make(a).wavelength(3e-3)) / lam0 - 1) for a in sizes]
     assert diffs[2] < 3e-5
     assert diffs[1] < 0.2 * diffs[0] and diffs[2] < 0.2 * diffs[1]
+    assert diffs[0] > 1e-6        # the asymmetry does change the wavelength
 
 
 def test_asymmetric_equilibrium_at_a_jump():

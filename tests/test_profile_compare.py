@@ -158,3 +158,12 @@ def test_bicone_compare_unchanged():
     assert set(res.to_dict()["geometry"]) == {"alpha", "d0", "R0", "r"}
     with pytest.raises(TypeError, match="ProfileWheelset"):
         wheelset.compare(tr, "S1002", v=V)
+
+
+def test_compare_takes_a_profile_trajectory(s1002):
+    t = np.linspace(0.0, 6 * float(s1002.period(V, 2e-3)), 1500)
+    tr = s1002.simulate(2e-3, 0.0, V, t)
+    res = wheelset.compare(tr, s1002)
+    assert res.passed, res.summary()
+    # the roll came along (the bicone Trajectory's name theta) and was judged
+    assert res.criterion("roll").passed is True

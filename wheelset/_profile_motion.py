@@ -283,6 +283,17 @@ class ProfileTrajectory:
     jump_from: np.ndarray
     jump_to: np.ndarray
 
+    @property
+    def theta(self):
+        """The roll at every sample, ``contact.roll`` [rad] (the bicone's
+        :class:`Trajectory` name, so :func:`wheelset.compare` reads it)."""
+        return self.contact.roll
+
+    @property
+    def z(self):
+        """Height of the centre at every sample, ``contact.z`` [m]."""
+        return self.contact.z
+
     def __repr__(self):
         return (f"ProfileTrajectory({self.t.size} samples to t = {self.t[-1]:.6g} s, "
                 f"wavelength {self.wavelength:.6g} m, {self.jump_t.size} contact jumps)")
