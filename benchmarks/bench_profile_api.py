@@ -9,7 +9,7 @@ on threads over one thread (the core releases the GIL in its wavelength and
 motion).
 """
 import math
-import time
+import timeit
 
 import numpy as np
 
@@ -18,12 +18,8 @@ from wheelset import mbs, profiles
 
 
 def best(f, repeat=5):
-    t = math.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        f()
-        t = min(t, time.perf_counter() - t0)
-    return t
+    """Best wall time of ``repeat`` single calls [s]."""
+    return min(timeit.repeat(f, number=1, repeat=repeat))
 
 
 def main():

@@ -22,20 +22,9 @@ from scipy.optimize import brentq
 import wheelset
 from wheelset import profiles as P
 
-
-@pytest.fixture(scope="module")
-def bicone():
-    return wheelset.Wheelset(alpha=math.atan(0.2), d0=0.75, R0=0.46, r=0.3)
-
-
-@pytest.fixture(scope="module")
-def pbicone(bicone):
-    return bicone.as_profiles()
-
-
-@pytest.fixture(scope="module")
-def s1002():
-    return wheelset.Wheelset.from_profiles(P.s1002(), P.rail_60e1(), inclination=1 / 40)
+# the bicone (h = 0.2, standard gauge), it through the profile machinery, and
+# S1002/60E1 at 1:40: the fixtures of the yawed-contact tests
+from test_profile_yaw import bicone, pbicone, s1002  # noqa: F401,E402
 
 
 def _asym(dR):

@@ -21,10 +21,7 @@ from wheelset._cli import main
 
 V = 30.0
 
-
-@pytest.fixture(scope="module")
-def s1002():
-    return wheelset.Wheelset.from_profiles(P.s1002(), P.rail_60e1(), inclination=1 / 40)
+from test_profile_yaw import s1002  # noqa: F401,E402  (S1002/60E1 1:40, shared fixture)
 
 
 @pytest.fixture(scope="module")

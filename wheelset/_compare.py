@@ -827,6 +827,19 @@ def judge(rec, cyc, m, g, tol, skip_cycles="auto"):
                             first_sample_skipped=rec.first_sample_skipped)
 
 
+def _drift(ex, lam_e, xs):
+    """Phase lag [deg] of the data's upward crossings ``xs`` behind the exact ones
+    ``ex`` (wavelength ``lam_e``): the exact phase in cycles at each data
+    crossing, extrapolated linearly beyond the exact crossings."""
+    j = np.arange(len(ex), dtype=float)
+    ph_e = np.interp(xs, ex, j)
+    lo, hi = xs < ex[0], xs > ex[-1]
+    ph_e[lo] = (xs[lo] - ex[0]) / lam_e
+    ph_e[hi] = j[-1] + (xs[hi] - ex[-1]) / lam_e
+    n0 = round(float(ph_e[0]))
+    return 360.0 * (ph_e - n0 - np.arange(len(xs)))
+
+
 def _phase_drift(rec, cyc, m, g, skip, notes):
     """Phase lag [deg] of each analysed cycle's start behind the exact trajectory."""
     s, y, psi, theta = rec.s, rec.y, rec.psi, rec.theta
@@ -873,16 +886,7 @@ def _phase_drift(rec, cyc, m, g, skip, notes):
                         t_eval=np.array([0.0, span]), max_steps=2_000_000)
         ex = np.asarray(tr.t_events[0], float) + s0
         if len(ex) >= 2:
-            j = np.arange(len(ex), dtype=float)
-            lam_e = float(np.mean(np.diff(ex)))
-            # exact phase (in cycles) at the data crossings, extrapolated linearly
-            xs = cyc.up[skip:skip + n]
-            ph_e = np.interp(xs, ex, j)
-            lo, hi = xs < ex[0], xs > ex[-1]
-            ph_e[lo] = (xs[lo] - ex[0]) / lam_e
-            ph_e[hi] = j[-1] + (xs[hi] - ex[-1]) / lam_e
-            n0 = round(float(ph_e[0]))
-            drift = 360.0 * (ph_e - n0 - np.arange(len(xs)))
+            drift = _drift(ex, float(np.mean(np.diff(ex))), cyc.up[skip:skip + n])
         else:
             notes.append(f"phase drift not evaluated: the exact trajectory from the start state "
                          f"did not oscillate ({tr.message})")
@@ -924,15 +928,7 @@ def _profile_phase_drift(rec, cyc, m, g, skip, notes, s0, init):
         span = float(rec.s[-1] - s0) + 2 * float(np.max(m.wavelength))
         ex, lam_e = _exact_up_crossings(g, y0, init["psi0"], span)
         if ex.size >= 2:
-            ex = ex + s0
-            j = np.arange(len(ex), dtype=float)
-            xs = cyc.up[skip:skip + n]
-            ph_e = np.interp(xs, ex, j)
-            lo, hi = xs < ex[0], xs > ex[-1]
-            ph_e[lo] = (xs[lo] - ex[0]) / lam_e
-            ph_e[hi] = j[-1] + (xs[hi] - ex[-1]) / lam_e
-            n0 = round(float(ph_e[0]))
-            drift = 360.0 * (ph_e - n0 - np.arange(len(xs)))
+            drift = _drift(ex + s0, lam_e, cyc.up[skip:skip + n])
         else:
             notes.append("phase drift not evaluated: the exact motion from the start state does "
                          "not cross y = 0")

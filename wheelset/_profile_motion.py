@@ -319,11 +319,19 @@ def simulate(pw, y0, psi0, v, t, *, rtol=1e-10, atol=1e-13, max_jumps=100000):
         raise ValueError(f"no kinematic motion from y0 = {y0:.6g} m, psi0 = {psi0:.6g} rad: "
                          f"{_why(st)}" + _flange_note(pw, abs(y0)))
     con = _unpack(pw, tab, x[:, 0], x[:, 1], np.zeros(t.size, dtype=np.intc))
+    j = jump_fields(pw, jumps)
+    return ProfileTrajectory(
+        t=t.copy(), x=s, y=x[:, 0].copy(), psi=x[:, 1].copy(), contact=con, wavelength=lam,
+        jump_t=j["s"] / v, jump_y=j["y"], jump_psi=j["psi"], jump_wheel=j["wheel"],
+        jump_from=j["from"], jump_to=j["to"])
+
+
+def jump_fields(pw, jumps):
+    """The core's jump rows ``(s, y, psi, wheel, Yb from, Yb to)`` as named
+    arrays, the contact points in each wheel's profile coordinates."""
     taping = np.asarray(pw.taping_axial)
     side = jumps[:, 3].astype(np.intp)
     sign = np.where(side == 0, 1.0, -1.0)
-    return ProfileTrajectory(
-        t=t.copy(), x=s, y=x[:, 0].copy(), psi=x[:, 1].copy(), contact=con, wavelength=lam,
-        jump_t=jumps[:, 0] / v, jump_y=jumps[:, 1].copy(), jump_psi=jumps[:, 2].copy(),
-        jump_wheel=side, jump_from=sign * jumps[:, 4] - taping[side],
-        jump_to=sign * jumps[:, 5] - taping[side])
+    return {"s": jumps[:, 0].copy(), "y": jumps[:, 1].copy(), "psi": jumps[:, 2].copy(),
+            "wheel": side, "from": sign * jumps[:, 4] - taping[side],
+            "to": sign * jumps[:, 5] - taping[side]}

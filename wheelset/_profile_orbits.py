@@ -18,7 +18,7 @@ import numpy as np
 from . import _core
 from ._errors import as_float_array, integer, real_scalar
 from ._profile_motion import _amplitudes, _pose, _raise_bad, _tolerances, _why, contact, \
-    wavelength
+    jump_fields, wavelength
 
 __all__ = ["ProfileEquilibrium", "ProfileOrbit", "ProfilePhasePortrait",
            "ProfileLinearisation"]
@@ -310,16 +310,13 @@ def orbit(pw, n=256, *, y_max, rtol=1e-10, atol=1e-13, max_jumps=1000):
     xc, _, _, _ = _run(pw, y0, coarse, rtol, atol, max_jumps)
     extremes = [_psi_extreme(pw, y0, lam, float(coarse[np.argmax(sg * xc[:, 1])]), sg,
                              rtol, atol, max_jumps) for sg in (1.0, -1.0)]
-    taping = np.asarray(pw.taping_axial)
-    side = jumps[:, 3].astype(np.intp)
-    sign = np.where(side == 0, 1.0, -1.0)
+    j = jump_fields(pw, jumps)
     return ProfileOrbit(
         y=x[:, 0].copy(), psi=x[:, 1].copy(), s=s, roll=tab[:, 0].copy(),
         z=tab[:, 1] - pw._zc0, y_max=a, y_eq=eq.y, y_start=y0, y_min=ymin,
         psi_max=extremes[0], psi_min=extremes[1], wavelength=lam,
-        jump_s=jumps[:, 0].copy(), jump_y=jumps[:, 1].copy(), jump_psi=jumps[:, 2].copy(),
-        jump_wheel=side, jump_from=sign * jumps[:, 4] - taping[side],
-        jump_to=sign * jumps[:, 5] - taping[side])
+        jump_s=j["s"], jump_y=j["y"], jump_psi=j["psi"], jump_wheel=j["wheel"],
+        jump_from=j["from"], jump_to=j["to"])
 
 
 def orbit_samples(pw, amplitudes, n, *, workers=None, rtol=1e-10, atol=1e-13, max_jumps=1000):
