@@ -117,6 +117,9 @@ def test_s1002_orbit_against_brute_force_solve_ivp(s1002):
     assert o.jump_s.size == 4
     assert np.all(np.abs(np.abs(o.jump_y) - 2.28e-4) < 2e-6)
     assert np.all(np.diff(o.jump_s) > 0) and np.all(o.jump_s < o.wavelength)
+    # with 3 samples too: every jump once round, up to the end of the cycle
+    o3 = s1002.orbit(3, y_max=a)
+    assert np.array_equal(o3.jump_s, o.jump_s) and o3.psi_max == o.psi_max
 
 
 def test_orbit_bad_input(s1002):

@@ -228,8 +228,8 @@ class ProfileOrbit:
         The two lateral turning points (``psi = 0``) [m]; ``y_min`` is
         ``y_eq - y_max`` only for a symmetric pair.
     psi_max, psi_min : float
-        Largest and smallest yaw on the orbit [rad], located to about
-        ``1e-7`` of the wavelength in ``s``.
+        Largest and smallest yaw on the orbit [rad], located to 1e-6 of
+        the wavelength in ``s`` (about 1e-11 relative in ``psi``).
     wavelength : float
         Track length of one cycle [m].
     jump_s, jump_y, jump_psi : ndarray
@@ -274,21 +274,28 @@ def _run(pw, y0, s, rtol, atol, max_jumps):
     return x, tab, lam, jumps
 
 
-def _psi_extreme(pw, y0, lam, s0, sign, rtol, atol, max_jumps):
-    """The extreme of ``sign * psi`` along the orbit near ``s0``: zoom on a
-    grid of 65 samples, 32 times finer each pass, until the grid spacing is
-    below 1e-7 of the wavelength (psi is smooth or has a corner at a jump;
-    a quadratic maximum is then found to about 1e-14 relative)."""
-    ds = lam / 64.0
-    best_s, best = s0, -np.inf
-    while True:
-        s = best_s + np.linspace(-ds, ds, 65)
-        x, _, _, _ = _run(pw, y0, np.mod(s, lam), rtol, atol, max_jumps)
-        k = int(np.argmax(sign * x[:, 1]))
-        best_s, best = float(s[k]), float(x[k, 1])
-        if ds < 1e-7 * lam:
-            return best
-        ds /= 32.0
+def _psi_extremes(pw, y0, lam, s, psi, rtol, atol, max_jumps):
+    """Largest and smallest yaw along the orbit from samples ``(s, psi)`` over
+    one wavelength: zoom on both at once, 257 samples over +-2 spacings, 128
+    times finer each pass, until the spacing is below 1e-6 of the wavelength
+    (psi is smooth, or has a corner at a jump; a quadratic extreme is then
+    found to about 1e-11 relative).  Each pass is one call of the motion."""
+    ds = 2.0 * lam / s.size
+    at = [float(s[np.argmax(psi)]), float(s[np.argmin(psi)])]
+    best = [float(psi.max()), float(psi.min())]
+    while ds > 1e-6 * lam:
+        grids = [c + np.linspace(-ds, ds, 257) for c in at]
+        order = np.argsort([at[0], at[1]])
+        grid = np.concatenate([grids[i] for i in order])
+        if np.any(np.diff(grid) < 0):      # the two windows overlap: zoom one at a time
+            grid = np.sort(grid)
+        x, _, _, _ = _run(pw, y0, grid, rtol, atol, max_jumps)
+        for k, sg in ((0, 1.0), (1, -1.0)):
+            inwin = np.abs(grid - at[k]) <= ds
+            i = np.flatnonzero(inwin)[np.argmax(sg * x[inwin, 1])]
+            at[k], best[k] = float(grid[i]), float(x[i, 1])
+        ds /= 128.0
+    return best[0], best[1]
 
 
 def orbit(pw, n=256, *, y_max, rtol=1e-10, atol=1e-13, max_jumps=1000):
@@ -304,17 +311,22 @@ def orbit(pw, n=256, *, y_max, rtol=1e-10, atol=1e-13, max_jumps=1000):
     lam, ymin = float(lam), float(ymin)
     y0 = centre_start(pw, a)
     s = np.linspace(0.0, lam, n, endpoint=False)
-    # the motion's own wavelength (equal to lam) serves the sampling
-    x, tab, lam2, jumps = _run(pw, y0, s, rtol, atol, max_jumps)
-    coarse = np.linspace(0.0, lam, 129)[:-1]
-    xc, _, _, _ = _run(pw, y0, coarse, rtol, atol, max_jumps)
-    extremes = [_psi_extreme(pw, y0, lam, float(coarse[np.argmax(sg * xc[:, 1])]), sg,
-                             rtol, atol, max_jumps) for sg in (1.0, -1.0)]
+    # one run: the samples, a coarse grid for the extremes, and the end of the
+    # cycle (so that every jump once round is reported)
+    coarse = np.linspace(0.0, lam, 129)
+    run = np.concatenate([s, coarse])
+    order = np.argsort(run, kind="stable")
+    x, tab, _, jumps = _run(pw, y0, run[order], rtol, atol, max_jumps)
+    back = np.empty_like(order)
+    back[order] = np.arange(order.size)
+    xs, ts, xc = x[back[:n]], tab[back[:n]], x[back[n:]]
+    pmax, pmin = _psi_extremes(pw, y0, lam, coarse[:-1], xc[:-1, 1], rtol, atol, max_jumps)
+    jumps = jumps[jumps[:, 0] < lam]
     j = jump_fields(pw, jumps)
     return ProfileOrbit(
-        y=x[:, 0].copy(), psi=x[:, 1].copy(), s=s, roll=tab[:, 0].copy(),
-        z=tab[:, 1] - pw._zc0, y_max=a, y_eq=eq.y, y_start=y0, y_min=ymin,
-        psi_max=extremes[0], psi_min=extremes[1], wavelength=lam,
+        y=xs[:, 0].copy(), psi=xs[:, 1].copy(), s=s, roll=ts[:, 0].copy(),
+        z=ts[:, 1] - pw._zc0, y_max=a, y_eq=eq.y, y_start=y0, y_min=ymin,
+        psi_max=pmax, psi_min=pmin, wavelength=lam,
         jump_s=j["s"], jump_y=j["y"], jump_psi=j["psi"], jump_wheel=j["wheel"],
         jump_from=j["from"], jump_to=j["to"])
 
@@ -324,19 +336,19 @@ def orbit_samples(pw, amplitudes, n, *, workers=None, rtol=1e-10, atol=1e-13, ma
     round at ``n`` samples, without the refinement of the extremes (for
     :func:`wheelset.compare`); on threads (the core releases the GIL)."""
     amps = _amplitudes(amplitudes).ravel()
-    wavelength(pw, amps, rtol=rtol, atol=atol, max_jumps=max_jumps)   # errors name the amplitude
+    lams = np.atleast_1d(wavelength(pw, amps, rtol=rtol, atol=atol, max_jumps=max_jumps))
 
-    def one(a):
-        lam = float(wavelength(pw, float(a), rtol=rtol, atol=atol, max_jumps=max_jumps))
+    def one(k):
+        lam = float(lams[k])
         s = np.linspace(0.0, lam, n, endpoint=False)
-        x, tab, _, _ = _run(pw, centre_start(pw, float(a)), s, rtol, atol, max_jumps)
+        x, tab, _, _ = _run(pw, centre_start(pw, float(amps[k])), s, rtol, atol, max_jumps)
         return s, x[:, 0].copy(), x[:, 1].copy(), tab[:, 0].copy(), lam
 
     nw = min(workers or os.cpu_count() or 1, amps.size)
     if nw <= 1:
-        return [one(a) for a in amps]
+        return [one(k) for k in range(amps.size)]
     with ThreadPoolExecutor(nw) as ex:
-        return list(ex.map(one, amps))
+        return list(ex.map(one, range(amps.size)))
 
 
 @dataclass(frozen=True, repr=False)

@@ -771,7 +771,7 @@ class ProfileWheelset:
         The orbit is the motion from ``(y_eq + y_max, 0)`` over one
         wavelength (:meth:`simulate`'s reversible half orbit, so the first
         and last samples meet exactly).  ``psi_max`` is located by
-        successive refinement along the orbit to 1e-7 of the wavelength.
+        successive refinement along the orbit to 1e-6 of the wavelength.
         """
         from . import _profile_orbits
         return _profile_orbits.orbit(self, n, y_max=y_max, rtol=rtol, atol=atol,
