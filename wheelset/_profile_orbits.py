@@ -444,7 +444,8 @@ class ProfileLinearisation:
     step : float
         Half-width in ``y`` of the finite-difference stencil [m].
     error : float
-        Estimated relative error of ``omega``: the change of the
+        Estimated relative error of ``omega`` from the differencing (not
+        that of the contact geometry): the change of the
         Richardson-combined differences between steps ``(2h, h)`` and
         ``(h, h/2)``.
     """
