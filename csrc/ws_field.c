@@ -32,34 +32,39 @@ static int finite_n(const double *x, int n)
 /* Shared trigonometry of one (psi, theta), with the domain checks that every
    field function needs. */
 typedef struct {
-    double cp, sp, ct, st, q, s2, C;
+    double cp, sp, ct, st, q, s2, C, icp;
 } ws_trig;
 
-static int trig(const ws_geometry *g, double psi, double theta, ws_trig *w)
+/* inline: with the integrator calling the rates 12 times a step, the call
+   and the reload of w cost as much as the arithmetic.  The latency chain of
+   a stage is the point: 1 / cos psi and the square root of
+   s2 = cos^2 psi (1 - h^2 tan^2 psi) both start from the sine and cosine
+   and run side by side, instead of one division feeding the root. */
+static inline int trig(const ws_geometry *g, double psi, double theta, ws_trig *w)
 {
-    double ht;
     if (!isfinite(psi) || !isfinite(theta)) return WS_ENONFINITE;
     if (!(fabs(psi) < 0.5 * M_PI)) return WS_EDOMAIN;
     w->cp = cos(psi); w->sp = sin(psi); w->ct = cos(theta); w->st = sin(theta);
     if (!(w->cp > 0.0)) return WS_EDOMAIN;
-    ht = g->h * w->sp / w->cp;
-    if (!(fabs(ht) < 1.0)) return WS_EDOMAIN;
-    w->q = sqrt((1.0 - ht) * (1.0 + ht));
-    /* cos^2 psi (1 - h^2 tan^2 psi), written so it keeps its digits near 0 */
+    /* written as a product so it keeps its digits near the singular line;
+       with cos psi > 0 it is positive exactly where |h tan psi| < 1 */
     w->s2 = (w->cp - g->h * w->sp) * (w->cp + g->h * w->sp);
-    w->C = ws__C(g, w->cp, w->ct);
+    if (!(w->s2 > 0.0)) return WS_EDOMAIN;
+    w->icp = 1.0 / w->cp;
+    w->q = sqrt(w->s2) * w->icp;          /* sqrt(1 - h^2 tan^2 psi) */
+    w->C = (w->ct * w->cp - g->l) * (w->icp * w->icp);
     return WS_OK;
 }
 
 /* B without the factor v: B(psi, theta) / v of (43), with the erratum's
    factor sqrt(1 - h^2 tan^2 psi) / cos psi.  [1/m] */
-static int b_unit(const ws_geometry *g, const ws_trig *w, double *b)
+static inline int b_unit(const ws_geometry *g, const ws_trig *w, double *b)
 {
     double den = ws__bden(g, w->C, w->st, w->q * w->q);
     /* Beyond den = 0 the contact conditions have no solution with rolling
        (B changes sign through infinity): the model ends there. */
     if (!(den > 0.0)) return WS_ESINGULAR;
-    *b = g->h / g->d * (w->q / w->cp) / den;
+    *b = g->h / g->d * (w->q * w->icp) / den;
     if (!isfinite(*b)) return WS_ESINGULAR;
     return WS_OK;
 }
@@ -67,6 +72,19 @@ static int b_unit(const ws_geometry *g, const ws_trig *w, double *b)
 static double theta_pseudo(const ws_geometry *g, const ws_trig *w)
 {
     return g->h * g->h * w->sp * (g->k - w->C) / w->s2;
+}
+
+/* B of (43) at speed v [1/s], with the trigonometry of (psi, theta) in w */
+static inline int b_speed(const ws_geometry *g, double psi, double theta, double v, ws_trig *w,
+                          double *B)
+{
+    double b;
+    int st = trig(g, psi, theta, w);
+    if (st) return st;
+    if (!isfinite(v)) return WS_ENONFINITE;
+    if ((st = b_unit(g, w, &b))) return st;
+    *B = v * b;
+    return isfinite(*B) ? WS_OK : WS_ENONFINITE;
 }
 
 /*
@@ -78,13 +96,7 @@ static double theta_pseudo(const ws_geometry *g, const ws_trig *w)
 int ws_B(const ws_geometry *g, double psi, double theta, double v, double *B)
 {
     ws_trig w;
-    double b;
-    int st = trig(g, psi, theta, &w);
-    if (st) return st;
-    if (!isfinite(v)) return WS_ENONFINITE;
-    if ((st = b_unit(g, &w, &b))) return st;
-    *B = v * b;
-    return finite_n(B, 1);
+    return b_speed(g, psi, theta, v, &w, B);
 }
 
 /*
@@ -94,17 +106,21 @@ int ws_B(const ws_geometry *g, double psi, double theta, double v, double *B)
  */
 int ws_rates(const ws_geometry *g, double psi, double theta, double v, double rates[3])
 {
+    double cs[4];
+    return ws__rates_cs(g, psi, theta, v, rates, cs);
+}
+
+int ws__rates_cs(const ws_geometry *g, double psi, double theta, double v, double rates[3],
+                 double cs[4])
+{
     ws_trig w;
     double b;
-    int st = trig(g, psi, theta, &w);
+    int st = b_speed(g, psi, theta, v, &w, &b);
     if (st) return st;
-    if (!isfinite(v)) return WS_ENONFINITE;
-    if ((st = b_unit(g, &w, &b))) return st;
-    b *= v;
-    if (!isfinite(b)) return WS_ENONFINITE;
     rates[0] = -w.st * b;
     rates[1] = theta_pseudo(g, &w) * b;
     rates[2] = w.C * b;
+    cs[0] = w.cp; cs[1] = w.sp; cs[2] = w.ct; cs[3] = w.st;
     return finite_n(rates, 3);
 }
 
@@ -172,7 +188,7 @@ int ws_position_rate(const ws_geometry *g, double psi, double theta, double v,
     double r[3], h = g->h, H2 = 1.0 + h * h, W, Wp, Wt, qp, yp, yt, zp, zt;
     int st = ws_rates(g, psi, theta, v, r);
     if (st) return st;
-    trig(g, psi, theta, &w);
+    if ((st = trig(g, psi, theta, &w))) return st;
     W = (w.ct * w.cp - g->l) * H2 - g->k * h * h;
     Wp = -w.ct * w.sp * H2;
     Wt = -w.st * w.cp * H2;

@@ -207,15 +207,18 @@ def _flange_note(pw, a):
 
 def wavelength(pw, y_max, *, rtol=1e-10, atol=1e-13, max_jumps=1000, full=False):
     """Exact wavelength through ``(y_max, psi = 0)``; see :meth:`ProfileWheelset.wavelength`."""
+    from ._profile_orbits import centre_start
     ym = _amplitudes(y_max)
     rtol, atol, max_jumps = _tolerances(rtol, atol, max_jumps)
-    lam, ymin, nj, st = _core.ywavelength(pw._pair, np.ascontiguousarray(ym.ravel()),
+    # the amplitude is measured from the equilibrium (0 for a symmetric pair)
+    start = centre_start(pw, ym)
+    lam, ymin, nj, st = _core.ywavelength(pw._pair, np.ascontiguousarray(start.ravel()),
                                           rtol, atol, max_jumps)
     if np.any(st < 0):
         i = int(np.flatnonzero(st < 0)[0])
-        a = float(ym.ravel()[i])
-        raise ValueError(f"no kinematic orbit through y_max = {a:.6g} m: {_why(st[i])}"
-                         + _flange_note(pw, a))
+        a = float(start.ravel()[i])
+        raise ValueError(f"no kinematic orbit through y = {a:.6g} m (amplitude "
+                         f"{float(ym.ravel()[i]):.6g} m): {_why(st[i])}" + _flange_note(pw, a))
     lam = lam.reshape(ym.shape)
     if full:
         return (lam[()] if lam.ndim == 0 else lam, ymin.reshape(ym.shape),
@@ -280,6 +283,17 @@ class ProfileTrajectory:
     jump_from: np.ndarray
     jump_to: np.ndarray
 
+    @property
+    def theta(self):
+        """The roll at every sample, ``contact.roll`` [rad] (the bicone's
+        :class:`Trajectory` name, so :func:`wheelset.compare` reads it)."""
+        return self.contact.roll
+
+    @property
+    def z(self):
+        """Height of the centre at every sample, ``contact.z`` [m]."""
+        return self.contact.z
+
     def __repr__(self):
         return (f"ProfileTrajectory({self.t.size} samples to t = {self.t[-1]:.6g} s, "
                 f"wavelength {self.wavelength:.6g} m, {self.jump_t.size} contact jumps)")
@@ -303,13 +317,21 @@ def simulate(pw, y0, psi0, v, t, *, rtol=1e-10, atol=1e-13, max_jumps=100000):
     x, tab, lam, jumps, st = _core.ysimulate(pw._pair, y0, psi0, s, rtol, atol, max_jumps)
     if st < 0:
         raise ValueError(f"no kinematic motion from y0 = {y0:.6g} m, psi0 = {psi0:.6g} rad: "
-                         f"{_why(st)}")
+                         f"{_why(st)}" + _flange_note(pw, abs(y0)))
     con = _unpack(pw, tab, x[:, 0], x[:, 1], np.zeros(t.size, dtype=np.intc))
+    j = jump_fields(pw, jumps)
+    return ProfileTrajectory(
+        t=t.copy(), x=s, y=x[:, 0].copy(), psi=x[:, 1].copy(), contact=con, wavelength=lam,
+        jump_t=j["s"] / v, jump_y=j["y"], jump_psi=j["psi"], jump_wheel=j["wheel"],
+        jump_from=j["from"], jump_to=j["to"])
+
+
+def jump_fields(pw, jumps):
+    """The core's jump rows ``(s, y, psi, wheel, Yb from, Yb to)`` as named
+    arrays, the contact points in each wheel's profile coordinates."""
     taping = np.asarray(pw.taping_axial)
     side = jumps[:, 3].astype(np.intp)
     sign = np.where(side == 0, 1.0, -1.0)
-    return ProfileTrajectory(
-        t=t.copy(), x=s, y=x[:, 0].copy(), psi=x[:, 1].copy(), contact=con, wavelength=lam,
-        jump_t=jumps[:, 0] / v, jump_y=jumps[:, 1].copy(), jump_psi=jumps[:, 2].copy(),
-        jump_wheel=side, jump_from=sign * jumps[:, 4] - taping[side],
-        jump_to=sign * jumps[:, 5] - taping[side])
+    return {"s": jumps[:, 0].copy(), "y": jumps[:, 1].copy(), "psi": jumps[:, 2].copy(),
+            "wheel": side, "from": sign * jumps[:, 4] - taping[side],
+            "to": sign * jumps[:, 5] - taping[side]}
