@@ -322,8 +322,8 @@ EXACT_AMPLITUDE = 0.003
 class _Clock:
     """Wall and CPU (this thread's) seconds per stage: CPU time shows the cost
     of a stage when other work shares the cores.  ``cpu_clock`` can be set to
-    ``time.process_time`` for a serial run, to count the threads a stage
-    starts itself (the long contact tables of the conicity are split)."""
+    ``time.process_time`` for a serial run, to count any threads a stage
+    starts itself as well (benchmarks/bench_fleet.py does)."""
 
     cpu_clock = staticmethod(time.thread_time)
 
@@ -362,7 +362,10 @@ def _evaluate_task(task, setup):
                                     inclination=setup.inclination, wheel_right=wheels[1])
         # each wheelset is one task of the fleet's pool, which already keeps
         # the cores busy: its long contact tables (the conicity's) are not
-        # split over threads of their own, whose start-up holds the GIL
+        # split over threads of their own, one per core, as ProfileWheelset
+        # does on its own; their start-up holds the GIL, and each piece's
+        # contact search starts afresh, which moves delta_r near the jumps in
+        # the last digits, so the rows would depend on the core count
         ws._table = functools.partial(type(ws)._table, ws, workers=1)
         clock.start("contact table")
         ymax = max(AMPLITUDES)
