@@ -9,8 +9,8 @@ the command line.
 
 Scale: threads on all cores by default (the C core releases the GIL in the
 contact tables, the conicity, the exact wavelength and the wheel dimensions;
-what holds it, mostly the parsing of the files' numbers, is about a seventh of
-a wheelset's CPU time), or a Dask cluster (``client=`` / ``--scheduler``), in
+what holds it, mostly the parsing of the files' numbers, is 10 to 15 % of a
+wheelset's CPU time: ``benchmarks/bench_fleet.py``), or a Dask cluster (``client=`` / ``--scheduler``), in
 tasks of up to :data:`DASK_BATCH` wheelsets.  Every wheelset is computed by
 the same function on the same inputs whatever runs it, so the results do not
 depend on the scheduler.
@@ -676,7 +676,7 @@ def _run_threads(tasks, setup, handle, workers):
 
 
 #: most wheelsets in one Dask task: a task costs the scheduler and the
-#: transport a few milliseconds, a wheelset about 40 ms of work, so batches of
+#: transport a few milliseconds, a wheelset 40 to 80 ms of work, so batches of
 #: this size keep the overhead near 1 %; a batch is written when it returns, and
 #: a worker lost mid-batch loses only its batch (the rerun retries it)
 DASK_BATCH = 8
