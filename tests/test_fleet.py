@@ -343,6 +343,38 @@ def test_dask_local_cluster_equals_serial(synthetic, monkeypatch):
                    head(serial, 2))
 
 
+
+def _batch_failing_on_the_second(tasks, setup):
+    """A Dask task that fails (as on a lost worker) for the batch holding the
+    fleet's second wheelset, and evaluates the others."""
+    if any(t[0].endswith("1") for t in tasks):
+        raise RuntimeError("worker lost")
+    return [fleet._evaluate_task(t, setup) for t in tasks]
+
+
+def test_dask_lost_batch_is_not_written_and_rerun_completes(synthetic, monkeypatch,
+                                                              tmp_path):
+    # every wheelset of a failed batch is reported lost, none of them is
+    # written, and a rerun with the same output computes exactly those
+    distributed = pytest.importorskip("distributed")
+    folder, manifest, pairs, serial = synthetic
+    out = tmp_path / "r.csv"
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=":0", silence_logs=40) as cluster, \
+            distributed.Client(cluster) as client:
+        monkeypatch.setattr(fleet, "_dask_batch_size", lambda n, w: 2)
+        monkeypatch.setattr(fleet, "_evaluate_batch", _batch_failing_on_the_second)
+        st = {}
+        tab = records(fleet.evaluate(pairs, client=client, out=out, stats=st))
+        lost = [r["id"] for r in tab if r["error"].startswith("not evaluated: RuntimeError")]
+        assert lost == [pairs[0].id, pairs[1].id] and st["lost"] == 2
+        assert sorted(r["id"] for r in records(fleet.read_results(out))) == \
+            sorted(p.id for p in pairs[2:])
+        monkeypatch.undo()
+        st = {}
+        rows_equal(fleet.evaluate(pairs, client=client, out=out, stats=st), serial)
+        assert st["evaluated"] == 2 and st["skipped"] == len(pairs) - 2
+
 def test_cone_wheels_exact_columns_and_notes():
     """Cones (tan alpha = 0.05) on 60E1: both conicities near 0.05 (the 2D EN 15302
     value and the exact 3D one differ by the yaw effects issue 8 measures, a few
