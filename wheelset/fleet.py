@@ -701,8 +701,11 @@ def _run_dask(tasks, setup, handle, client, lost, ntasks):
     # two batches per worker thread in flight: one running, one queued behind it
     window = 2 * nworkers
     it = iter(tasks)
-    # the rail and the options go to every worker once, not with each task
-    setup_f = client.scatter(setup, broadcast=True)
+    # the rail and the options go to every worker once, not with each task;
+    # under a key of its own (hash=False): with the data's hash as its key, a
+    # second run on the same client right after the first scatters to the key
+    # the first run is releasing, and its tasks can be cancelled
+    setup_f = client.scatter(setup, broadcast=True, hash=False)
     running = {}
 
     def submit():
