@@ -150,7 +150,7 @@ static void t_bicone_wavelength(void)
     pair(&g, &pg, 5e-4, 0.0);
     for (i = 0; i < 3; i++) {
         viv(ws_orbit_solve(&g, WS_AMP_Y, amp[i], &oi), WS_OK, "ws_orbit_solve", "bicone");
-        viv(ws_ywavelength(&pg, amp[i], &o, &lam, &ymin, NULL, 0, &nj), WS_OK,
+        viv(ws_ywavelength(&pg, amp[i], &o, NULL, 0, &lam, &ymin, NULL, 0, &nj), WS_OK,
             "ws_ywavelength", "bicone status");
         vvd(lam / oi.wavelength - 1.0, 0, 3e-9, "ws_ywavelength", "bicone = quadrature");
         vvd(ymin, -amp[i], 1e-10, "ws_ywavelength", "bicone: symmetric turn");

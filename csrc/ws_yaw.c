@@ -19,6 +19,7 @@ typedef struct {
 typedef struct {
     double g, gd, gdd;       /* gap and d/d delta                         */
     double gY, gYY, gYd;     /* d/dYb (rho varying), and mixed            */
+    double gT, gTY, gTd;     /* d/dtheta (the roll), and its d/dYb, d/ddelta */
     double pX, pY, pZ;       /* point relative to the centre, track frame */
     double dzr;              /* rail slope there                          */
 } ypt;
@@ -52,6 +53,11 @@ static int eval_pt(yside *S, double Yb, double rho, double drho, double d2rho, d
         o->gY = ZY - dzr * YY;
         o->gYY = ZYY - d2zr * YY * YY - dzr * YYY;
         o->gYd = ZYd - d2zr * YY * Yd - dzr * YYd;
+        /* the roll turns (pY, pZ) by d/dtheta = (-pZ, pY): g_theta =
+           pY + zr' pZ, and its derivatives along the surface */
+        o->gT = pY + dzr * pZ;
+        o->gTY = YY + d2zr * YY * pZ + dzr * ZY;
+        o->gTd = Yd + d2zr * Yd * pZ + dzr * Zd;
     }
     return WS_OK;
 }
@@ -328,6 +334,101 @@ static int roll_iterate(const ws_pgeom *pg, double y, double psi, double *theta,
     return WS_OK;
 }
 
+/*
+ * The contact at (y, psi) continued from `from` by Newton's method on all
+ * five unknowns at once: the roll theta and, on each wheel, the surface
+ * point (Yb, delta) where the gap is stationary (dg/dYb = dg/ddelta = 0),
+ * with equal gaps on both wheels.  These are the equations roll_iterate
+ * solves by nested iterations (a roll iteration around a minimisation over
+ * Yb around one over delta); solved together they converge quadratically
+ * from a nearby pose in two or three steps of two point evaluations each,
+ * where the nested iterations take some seventy.  It must stay on from's
+ * branches, with track_side's guards: a step that leaves a convex minimum
+ * (the Hessian of the gap in (Yb, delta) not positive definite), moves a
+ * contact point by scan or more from its seed or turns the roll by more
+ * than 10 mrad, and a contact point more than scan/16 from its seed with a
+ * maximum of the envelope's gap between them (Newton hopped to a
+ * neighbouring minimum of a flat gap), return BRANCH_LOST, and the caller
+ * falls back on roll_iterate from the same seed.
+ */
+static int joint_track(const ws_pgeom *pg, double y, double psi, double *theta, double Yb[2],
+                       double dl[2], double G[2], int hint[4])
+{
+    double th = *theta, x[2], d[2], lim = pg->scan;
+    yside S[2];
+    ypt o[2];
+    int it, k;
+    memset(S, 0, sizeof S);
+    for (k = 0; k < 2; k++) {
+        S[k].hw = hint[k];
+        S[k].hr = hint[2 + k];
+        x[k] = Yb[k];
+        d[k] = dl[k];
+    }
+    for (it = 0; it < 8; it++) {
+        double a[2][2], b[2][2], F, dF, dth, small = 1;
+        for (k = 0; k < 2; k++) {
+            double rho, drho, d2rho, det;
+            const ypt *q = &o[k];
+            side_setup(&S[k], pg, k, y, psi, th);
+            if (ws_spline_eval(S[k].w, x[k], &S[k].hw, &rho, &drho, &d2rho) ||
+                eval_pt(&S[k], x[k], rho, drho, d2rho, d[k], 1, &o[k]))
+                return BRANCH_LOST;
+            det = q->gYY * q->gdd - q->gYd * q->gYd;
+            if (!(q->gdd > 0.0 && det > 0.0)) return BRANCH_LOST;
+            /* (dYb, ddelta) = a + b dtheta solves the wheel's two
+               stationarity equations linearised */
+            a[k][0] = -(q->gdd * q->gY - q->gYd * q->gd) / det;
+            a[k][1] = -(q->gYY * q->gd - q->gYd * q->gY) / det;
+            b[k][0] = -(q->gdd * q->gTY - q->gYd * q->gTd) / det;
+            b[k][1] = -(q->gYY * q->gTd - q->gYd * q->gTY) / det;
+        }
+        /* equal gaps, linearised in dtheta; G_L - G_R increases with the roll */
+        F = o[0].g - o[1].g + o[0].gY * a[0][0] + o[0].gd * a[0][1] - o[1].gY * a[1][0] -
+            o[1].gd * a[1][1];
+        dF = o[0].gT - o[1].gT + o[0].gY * b[0][0] + o[0].gd * b[0][1] - o[1].gY * b[1][0] -
+             o[1].gd * b[1][1];
+        if (!(dF > 0.0)) return BRANCH_LOST;
+        dth = -F / dF;
+        th += dth;
+        if (!(fabs(th - *theta) < 0.01)) return BRANCH_LOST;
+        for (k = 0; k < 2; k++) {
+            double dx = a[k][0] + b[k][0] * dth, dd = a[k][1] + b[k][1] * dth;
+            x[k] += dx;
+            d[k] += dd;
+            if (!(fabs(x[k] - Yb[k]) < lim) || !(fabs(d[k]) < 1.0)) return BRANCH_LOST;
+            /* the tolerances of roll_iterate's inner iterations: after
+               such steps the quadratic convergence leaves errors far
+               below rounding */
+            if (!(fabs(dx) <= 1e-9 && fabs(dd) <= 1e-8)) small = 0;
+        }
+        if (small && fabs(dth) <= 1e-12) break;
+    }
+    if (it == 8) return BRANCH_LOST;
+    for (k = 0; k < 2; k++) {
+        double rho;
+        ypt q;
+        side_setup(&S[k], pg, k, y, psi, th);
+        if (ws_spline_eval(S[k].w, x[k], &S[k].hw, &rho, NULL, NULL) ||
+            eval_pt(&S[k], x[k], rho, 0.0, 0.0, d[k], 0, &q))
+            return BRANCH_LOST;
+        if (fabs(x[k] - Yb[k]) > lim / 16.0) {
+            /* far from the seed: no maximum of G between them */
+            double dm = d[k], gm, dGm;
+            if (env_at(&S[k], 0.5 * (x[k] + Yb[k]), &dm, &gm, &dGm, NULL, NULL) ||
+                dGm * (x[k] - Yb[k]) > 0.0)
+                return BRANCH_LOST;
+        }
+        G[k] = q.g;
+        Yb[k] = x[k];
+        dl[k] = d[k];
+        hint[k] = S[k].hw;
+        hint[2 + k] = S[k].hr;
+    }
+    *theta = th;
+    return WS_OK;
+}
+
 static int fill(const ws_pgeom *pg, double y, double psi, double th, const double Yb[2],
                 const double dl[2], const double G[2], const int hint[4], ws_ycontact *c)
 {
@@ -388,7 +489,15 @@ int ws_ycontact_track(const ws_pgeom *pg, double y, double psi, const ws_ycontac
     Yb[0] = from->wheel_axial[0]; Yb[1] = from->wheel_axial[1];
     dl[0] = from->delta[0]; dl[1] = from->delta[1];
     memcpy(hint, from->hint, sizeof hint);
-    st = roll_iterate(pg, y, psi, &th, Yb, dl, G, hint);
+    st = joint_track(pg, y, psi, &th, Yb, dl, G, hint);
+    if (st) {
+        /* the nested iterations from the same seed */
+        th = from->roll;
+        Yb[0] = from->wheel_axial[0]; Yb[1] = from->wheel_axial[1];
+        dl[0] = from->delta[0]; dl[1] = from->delta[1];
+        memcpy(hint, from->hint, sizeof hint);
+        st = roll_iterate(pg, y, psi, &th, Yb, dl, G, hint);
+    }
     if (st == BRANCH_LOST) return WS_ECONVERGE;
     if (st) return st;
     return fill(pg, y, psi, th, Yb, dl, G, hint, c);
@@ -678,24 +787,58 @@ static int sample_contact(const ws_pgeom *pg, const double *x, const ws_ycontact
     return st < 0 ? st : WS_OK;
 }
 
+/* The contacts at the samples u[i0..i1) of one smooth piece, whose poses
+   are in ux: tracked from the piece's start contact seg, then from sample
+   to sample along the branch. */
+static int piece_contacts(const ws_pgeom *pg, const ws_ycontact *seg, const double *u, long i0,
+                          long i1, double *ux, ws_ycontact *uc)
+{
+    long i;
+    for (i = i0; i < i1; i++) {
+        int sc;
+        if (i > i0 && fabs(u[i] - u[i - 1]) <= 1e-12) {
+            /* the same place on the orbit (a later period's sample mapped
+               onto it): within 1e-12 m of track, the same state and contact */
+            ux[2 * i] = ux[2 * i - 2];
+            ux[2 * i + 1] = ux[2 * i - 1];
+            uc[i] = uc[i - 1];
+            continue;
+        }
+        sc = sample_contact(pg, ux + 2 * i, i == i0 ? seg : &uc[i - 1], &uc[i]);
+        if (sc) return sc;
+    }
+    return WS_OK;
+}
+
 /*
  * The motion from contact c0 at s = 0, to s_end or (stop_psi) to the first
  * psi = 0, in smooth pieces between the jumps.  Samples at u[0..n)
  * (increasing, in [0, s_end]) go to ux (and their contacts to uc, if not
  * NULL, tracked along the piece they lie on).
  */
+/* The dense output of a run, piece by piece (a piece lies between two
+   jumps, and its steps all use one contact branch). */
+typedef struct {
+    double *rec;                /* WS_ODE_DENSE_LEN(2) doubles per accepted step */
+    long cap, nrec;             /* room and use, in records                       */
+    int npiece;
+    long first[WS_YHALF_JUMPS + 1];        /* each piece's first record           */
+    double s_end[WS_YHALF_JUMPS + 1];      /* where each piece ends               */
+    ws_ycontact c0[WS_YHALF_JUMPS + 1];    /* the contact at each piece's start   */
+} ymstore;
+
 static int ym_run(const ws_pgeom *pg, const ws_ycontact *c0, const ws_ymotion_opts *o,
                   int stop_psi, double s_end, const double *u, long n, double *ux,
                   ws_ycontact *uc, double *s_fin, double x_fin[2], ws_yjump *jumps,
-                  int cap_jumps, int *njumps)
+                  int cap_jumps, int *njumps, ymstore *ds)
 {
     ymctx m;
     ws_ode_problem p;
     ws_ode_output out;
     ws_ycontact seg;
     double x[2], s = 0.0, tev[4], yev[8];
-    int wev[4], st;
-    long done = 0, i;
+    int wev[4], st, st2;
+    long done = 0;
     *njumps = 0;
     m.pg = pg;
     m.cur = *c0;
@@ -710,24 +853,23 @@ static int ym_run(const ws_pgeom *pg, const ws_ycontact *c0, const ws_ymotion_op
         if (n > done) {
             out.t_eval = u + done; out.n_eval = n - done; out.y_eval = ux + 2 * done;
         }
-        st = ws_ode_solve(&p, s, x, s_end, &out);
-        done += out.n_eval_done;
-        if (uc) {
-            for (i = before; i < done; i++) {
-                int sc;
-                if (i > before && fabs(u[i] - u[i - 1]) <= 1e-12) {
-                    /* the same place on the orbit (a later period's sample
-                       mapped onto it): within 1e-12 m of track, the same
-                       state and contact */
-                    ux[2 * i] = ux[2 * i - 2];
-                    ux[2 * i + 1] = ux[2 * i - 1];
-                    uc[i] = uc[i - 1];
-                    continue;
-                }
-                sc = sample_contact(pg, ux + 2 * i, i == before ? &seg : &uc[i - 1], &uc[i]);
-                if (sc) return sc;
-            }
+        if (ds) {
+            /* more pieces than WS_YHALF_JUMPS jumps make: the caller gives up */
+            if (ds->npiece > WS_YHALF_JUMPS) return WS_EMAXSTEPS;
+            if (ds->nrec >= ds->cap) return WS_EBUFFER;
+            ds->first[ds->npiece] = ds->nrec;
+            ds->c0[ds->npiece] = seg;
+            out.dense = ds->rec + ds->nrec * WS_ODE_DENSE_LEN(2);
+            out.cap_dense = ds->cap - ds->nrec;
         }
+        st = ws_ode_solve(&p, s, x, s_end, &out);
+        if (ds) {
+            if (st == WS_EBUFFER) return st;
+            ds->nrec += out.n_dense;
+            ds->s_end[ds->npiece++] = out.t_final;
+        }
+        done += out.n_eval_done;
+        if (uc && (st2 = piece_contacts(pg, &seg, u, before, done, ux, uc))) return st2;
         if (st == WS_OK) {
             if (stop_psi) return WS_ENOORBIT;
             s = s_end;
@@ -759,18 +901,49 @@ static int start_contact(const ws_pgeom *pg, double y, double psi, ws_ycontact *
     return st == WS_WEDGE ? WS_ENOORBIT : WS_OK;
 }
 
+/* The half orbit from c1 (psi = 0) to the next psi = 0, its steps' dense
+   output kept in ds when dwork holds them all (*ds NULL otherwise): one
+   rule for ws_ywavelength and ws_ysimulate, so that both take the same
+   steps and give the same lambda to the last bit. */
+static int half_orbit(const ws_pgeom *pg, const ws_ycontact *c1, const ws_ymotion_opts *o,
+                      double *dwork, long cap_dense, ymstore *store, ymstore **ds,
+                      double *half, double x[2], ws_yjump *jumps, int cap_jumps, int *njumps)
+{
+    int st;
+    *ds = NULL;
+    if (dwork && cap_dense > 0) {
+        store->rec = dwork;
+        store->cap = cap_dense;
+        store->nrec = 0;
+        store->npiece = 0;
+        *ds = store;
+    }
+    st = ym_run(pg, c1, o, 1, YM_MAXDIST, NULL, 0, NULL, NULL, half, x, jumps, cap_jumps,
+                njumps, *ds);
+    if (st == WS_EBUFFER && *ds) {
+        /* more steps than the store holds: without it (the dense output
+           of the steps then comes from a second integration) */
+        *ds = NULL;
+        st = ym_run(pg, c1, o, 1, YM_MAXDIST, NULL, 0, NULL, NULL, half, x, jumps, cap_jumps,
+                    njumps, NULL);
+    }
+    return st;
+}
+
 int ws_ywavelength(const ws_pgeom *pg, double y_max, const ws_ymotion_opts *opts,
-                   double *lambda, double *y_min, ws_yjump *jumps, int cap_jumps, int *njumps)
+                   double *dwork, long cap_dense, double *lambda, double *y_min,
+                   ws_yjump *jumps, int cap_jumps, int *njumps)
 {
     ws_ycontact c0;
+    ymstore store, *ds;
     double s, x[2];
     int st;
     *njumps = 0;
     if ((st = check_opts(opts))) return st;
     if (!isfinite(y_max)) return WS_ENONFINITE;
     if ((st = start_contact(pg, y_max, 0.0, &c0))) return st;
-    st = ym_run(pg, &c0, opts, 1, YM_MAXDIST, NULL, 0, NULL, NULL, &s, x, jumps, cap_jumps,
-                njumps);
+    st = half_orbit(pg, &c0, opts, dwork, cap_dense, &store, &ds, &s, x, jumps, cap_jumps,
+                    njumps);
     if (st) return st;
     *lambda = 2.0 * s;
     *y_min = x[0];
@@ -795,13 +968,42 @@ static void mirror(ws_ycontact *c)
     }
 }
 
+/* The poses and contacts at the sorted samples u[n] of the half orbit from
+   a run's stored dense output: the same steps and the same tracking from
+   the same piece start contacts as a second integration would give. */
+static int store_samples(const ws_pgeom *pg, const ymstore *ds, const double *u, long n,
+                         double *ux, ws_ycontact *uc)
+{
+    long i = 0, r, rend;
+    int q, st;
+    for (q = 0; q < ds->npiece; q++) {
+        long i0 = i;
+        r = ds->first[q];
+        rend = q + 1 < ds->npiece ? ds->first[q + 1] : ds->nrec;
+        if (r >= rend) continue;          /* a piece of no step (two jumps at once) */
+        /* a sample at a jump belongs to the piece that ends there, as in
+           ws_ode_solve's sampling; the last piece takes the rest */
+        for (; i < n && (u[i] <= ds->s_end[q] || q == ds->npiece - 1); i++) {
+            const double *rec = ds->rec + r * WS_ODE_DENSE_LEN(2);
+            while (r + 1 < rend && u[i] > rec[0] + rec[1]) {
+                r++;
+                rec += WS_ODE_DENSE_LEN(2);
+            }
+            ws_ode_dense_record(rec, 2, u[i], ux + 2 * i);
+        }
+        if (uc && (st = piece_contacts(pg, &ds->c0[q], u, i0, i, ux, uc))) return st;
+    }
+    return i == n ? WS_OK : WS_ECONVERGE;
+}
+
 int ws_ysimulate(const ws_pgeom *pg, double y0, double psi0, const double *s_eval, long n,
                  const ws_ymotion_opts *opts, ws_ysample *work, double *uwork,
-                 double *out_x, ws_ycontact *cout, double *lambda, ws_yjump *jumps,
-                 int cap_jumps, int *njumps)
+                 double *dwork, long cap_dense, double *out_x, ws_ycontact *cout,
+                 double *lambda, ws_yjump *jumps, int cap_jumps, int *njumps)
 {
     ws_ycontact c0, c1;
     ws_yjump hj[WS_YHALF_JUMPS];
+    ymstore store, *ds;
     double s1 = 0.0, half, lam, x[2], sfin;
     int st, nh = 0, nj0;
     long i, per, p0, p1;
@@ -816,12 +1018,13 @@ int ws_ysimulate(const ws_pgeom *pg, double y0, double psi0, const double *s_eva
        from one crossing to the next starts */
     x[0] = y0;
     if (psi0 != 0.0) {
-        st = ym_run(pg, &c0, opts, 1, YM_MAXDIST, NULL, 0, NULL, NULL, &s1, x, NULL, 0, &nj0);
+        st = ym_run(pg, &c0, opts, 1, YM_MAXDIST, NULL, 0, NULL, NULL, &s1, x, NULL, 0, &nj0,
+                    NULL);
         if (st) return st;
     }
     if ((st = start_contact(pg, x[0], 0.0, &c1))) return st;
-    st = ym_run(pg, &c1, opts, 1, YM_MAXDIST, NULL, 0, NULL, NULL, &half, x, hj,
-                WS_YHALF_JUMPS, &nh);
+    st = half_orbit(pg, &c1, opts, dwork, cap_dense, &store, &ds, &half, x, hj,
+                    WS_YHALF_JUMPS, &nh);
     if (st) return st;
     if (nh > WS_YHALF_JUMPS) return WS_EMAXSTEPS;
     lam = 2.0 * half;
@@ -838,7 +1041,11 @@ int ws_ysimulate(const ws_pgeom *pg, double y0, double psi0, const double *s_eva
     }
     qsort(work, (size_t)n, sizeof *work, cmp_sample);
     for (i = 0; i < n; i++) uwork[i] = work[i].u;
-    st = ym_run(pg, &c1, opts, 0, half, uwork, n, uwork + n, cout, &sfin, x, NULL, 0, &nj0);
+    if (ds)
+        st = store_samples(pg, ds, uwork, n, uwork + n, cout);
+    else
+        st = ym_run(pg, &c1, opts, 0, half, uwork, n, uwork + n, cout, &sfin, x, NULL, 0, &nj0,
+                    NULL);
     if (st) return st;
     for (i = 0; i < n; i++) {
         long d = work[i].i;

@@ -143,7 +143,8 @@ typedef struct {
  *           branch past its jump.
  */
 int ws_ywavelength(const ws_pgeom *pg, double y_max, const ws_ymotion_opts *opts,
-                   double *lambda, double *y_min, ws_yjump *jumps, int cap_jumps, int *njumps);
+                   double *dwork, long cap_dense, double *lambda, double *y_min,
+                   ws_yjump *jumps, int cap_jumps, int *njumps);
 
 /* the most contact jumps on half an orbit that ws_ysimulate handles */
 #define WS_YHALF_JUMPS 64
@@ -158,8 +159,9 @@ typedef struct {
 /*
  * ws_ysimulate - the motion from (y0, psi0), sampled at distances s_eval.
  * Given:    pg; y0 [m], psi0 [rad]; s_eval[n], non-decreasing, any sign [m]
- *           (s = v t); opts; work[n]; uwork[3 n]; jumps/cap_jumps (may be
- *           NULL/0)
+ *           (s = v t); opts; work[n]; uwork[3 n]; dwork[cap_dense *
+ *           WS_ODE_DENSE_LEN(2)], room for the dense output of cap_dense
+ *           steps (may be NULL/0); jumps/cap_jumps (may be NULL/0)
  * Returned: out_x[n][2] = (y, psi) at each s_eval; cout[n] the contact there
  *           (may be NULL; gap2 is NaN where the contact was followed along
  *           its branch); lambda, the wavelength of the orbit [m]; jumps,
@@ -169,16 +171,22 @@ typedef struct {
  *           max_jumps jumps); integrator and contact statuses
  * Notes:    every motion that crosses psi = 0 is closed (reversibility, see
  *           ws_ywavelength): the motion is integrated forward to the first
- *           psi = 0 at s1 and then over the half orbit to the next, once to
- *           find its length lambda/2 and once more with every sample mapped
- *           onto it (sigma = (s - s1) mod lambda; the second half is the
- *           first run backwards with psi mirrored).  So a long span costs
- *           no more integration than one period, and the phase error does
- *           not grow with the number of periods beyond that of lambda.
+ *           psi = 0 at s1 and then over the half orbit to the next, which
+ *           gives its length lambda/2; every sample is mapped onto that half
+ *           (sigma = (s - s1) mod lambda; the second half is the first run
+ *           backwards with psi mirrored) and evaluated on the dense output
+ *           of the half orbit's steps, kept in dwork.  So a long span costs
+ *           no more integration than half a period, and the phase error
+ *           does not grow with the number of periods beyond that of lambda.
+ *           Where the half orbit takes more than cap_dense steps, it is
+ *           integrated a second time with the samples (the same steps: the
+ *           same result to rounding, at twice the cost).  The contact at
+ *           each sample is tracked from the previous sample on the same
+ *           smooth piece (from the piece's start for its first sample).
  */
 int ws_ysimulate(const ws_pgeom *pg, double y0, double psi0, const double *s_eval, long n,
                  const ws_ymotion_opts *opts, ws_ysample *work, double *uwork,
-                 double *out_x, ws_ycontact *cout, double *lambda, ws_yjump *jumps,
-                 int cap_jumps, int *njumps);
+                 double *dwork, long cap_dense, double *out_x, ws_ycontact *cout,
+                 double *lambda, ws_yjump *jumps, int cap_jumps, int *njumps);
 
 #endif

@@ -1084,6 +1084,11 @@ static int ym_opts(double rtol, double atol, int max_jumps, ws_ymotion_opts *o)
     return 0;
 }
 
+/* steps of the half orbit whose dense output ywavelength and ysimulate keep
+   (a few tens at the default tolerances; with more, ysimulate integrates
+   the half orbit twice) */
+#define YD_CAP 4096
+
 /* ywavelength(pair, y_max, rtol, atol, max_jumps) -> (lambda, y_min, njumps, status) */
 static PyObject *py_ywavelength(PyObject *self, PyObject *args)
 {
@@ -1091,7 +1096,7 @@ static PyObject *py_ywavelength(PyObject *self, PyObject *args)
     PyArrayObject *a = NULL, *lam = NULL, *ymin = NULL, *nj = NULL, *stat = NULL;
     ws_pgeom *pg;
     ws_ymotion_opts o;
-    double rtol, atol;
+    double rtol, atol, *dwork = NULL;
     int maxj;
     npy_intp n, i, dims[1];
     (void)self;
@@ -1106,25 +1111,31 @@ static PyObject *py_ywavelength(PyObject *self, PyObject *args)
     nj = (PyArrayObject *)PyArray_EMPTY(1, dims, NPY_INT, 0);
     stat = (PyArrayObject *)PyArray_EMPTY(1, dims, NPY_INT, 0);
     if (!lam || !ymin || !nj || !stat) goto fail;
+    /* the dense store of ysimulate, so that both take the same steps */
+    dwork = PyMem_RawMalloc((size_t)YD_CAP * WS_ODE_DENSE_LEN(2) * sizeof *dwork);
+    if (!dwork) { PyErr_NoMemory(); goto fail; }
     Py_BEGIN_ALLOW_THREADS
     for (i = 0; i < n; i++) {
         double *L = (double *)PyArray_DATA(lam) + i, *m = (double *)PyArray_DATA(ymin) + i;
         int *k = (int *)PyArray_DATA(nj) + i;
-        int st = ws_ywavelength(pg, ((const double *)PyArray_DATA(a))[i], &o, L, m, NULL, 0, k);
+        int st = ws_ywavelength(pg, ((const double *)PyArray_DATA(a))[i], &o, dwork, YD_CAP, L,
+                                m, NULL, 0, k);
         ((int *)PyArray_DATA(stat))[i] = st;
         if (st < 0) *L = *m = NAN;
     }
     Py_END_ALLOW_THREADS
     result = Py_BuildValue("(OOOO)", lam, ymin, nj, stat);
 fail:
+    PyMem_RawFree(dwork);
     Py_XDECREF(a); Py_XDECREF(lam); Py_XDECREF(ymin); Py_XDECREF(nj); Py_XDECREF(stat);
     return result;
 }
 
 #define YJ_CAP 100000
 
-/* ysimulate(pair, y0, psi0, s_eval, rtol, atol, max_jumps)
-   -> (x (n, 2), table (n, 32), lambda, jumps (nj, 6), status) */
+/* ysimulate(pair, y0, psi0, s_eval, rtol, atol, max_jumps[, dense_cap])
+   -> (x (n, 2), table (n, 32), lambda, jumps (nj, 6), status);
+   dense_cap = 0 integrates the half orbit twice (the reference path) */
 static PyObject *py_ysimulate(PyObject *self, PyObject *args)
 {
     PyObject *cap, *so, *result = NULL;
@@ -1134,12 +1145,17 @@ static PyObject *py_ysimulate(PyObject *self, PyObject *args)
     ws_ycontact *c = NULL;
     ws_yjump *jumps = NULL;
     ws_ysample *work = NULL;
-    double y0, psi0, rtol, atol, lam = NAN, *uwork = NULL;
+    double y0, psi0, rtol, atol, lam = NAN, *uwork = NULL, *dwork = NULL;
     int maxj, nj = 0, st = 0, cap_j;
+    long cap_d = YD_CAP;
     npy_intp n, i, dims[2];
     (void)self;
-    if (!PyArg_ParseTuple(args, "OddOddi", &cap, &y0, &psi0, &so, &rtol, &atol, &maxj))
+    if (!PyArg_ParseTuple(args, "OddOddi|l", &cap, &y0, &psi0, &so, &rtol, &atol, &maxj, &cap_d))
         return NULL;
+    if (cap_d < 0 || cap_d > 1000000) {
+        PyErr_SetString(PyExc_ValueError, "dense_cap must be in [0, 1e6]");
+        return NULL;
+    }
     if ((pg = pair_get(cap)) == NULL) return NULL;
     if (ym_opts(rtol, atol, maxj, &o)) return NULL;
     s = (PyArrayObject *)PyArray_FROMANY(so, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
@@ -1159,10 +1175,11 @@ static PyObject *py_ysimulate(PyObject *self, PyObject *args)
     work = PyMem_RawMalloc((size_t)n * sizeof *work);
     uwork = PyMem_RawMalloc(3 * (size_t)n * sizeof *uwork);
     jumps = PyMem_RawMalloc((size_t)cap_j * sizeof *jumps);
-    if (!c || !jumps || !work || !uwork) { PyErr_NoMemory(); goto fail; }
+    if (cap_d > 0) dwork = PyMem_RawMalloc((size_t)cap_d * WS_ODE_DENSE_LEN(2) * sizeof *dwork);
+    if (!c || !jumps || !work || !uwork || (cap_d > 0 && !dwork)) { PyErr_NoMemory(); goto fail; }
     Py_BEGIN_ALLOW_THREADS
     st = ws_ysimulate(pg, y0, psi0, (const double *)PyArray_DATA(s), (long)n, &o, work, uwork,
-                      (double *)PyArray_DATA(x), c, &lam, jumps, cap_j, &nj);
+                      dwork, cap_d, (double *)PyArray_DATA(x), c, &lam, jumps, cap_j, &nj);
     for (i = 0; i < n; i++) yc_pack(&c[i], st < 0 ? -1 : 0, (double *)PyArray_DATA(tab) + i * YC_LEN);
     Py_END_ALLOW_THREADS
     if (st == WS_EPARAM) {
@@ -1183,6 +1200,7 @@ fail:
     PyMem_RawFree(jumps);
     PyMem_RawFree(work);
     PyMem_RawFree(uwork);
+    PyMem_RawFree(dwork);
     Py_XDECREF(s); Py_XDECREF(x); Py_XDECREF(tab); Py_XDECREF(jar);
     return result;
 }
@@ -1208,7 +1226,7 @@ static PyMethodDef METHODS[] = {
     {"ywavelength", py_ywavelength, METH_VARARGS,
      "ywavelength(pair, y_max, rtol, atol, max_jumps) -> (lambda, y_min, njumps, status)."},
     {"ysimulate", py_ysimulate, METH_VARARGS,
-     "ysimulate(pair, y0, psi0, s_eval, rtol, atol, max_jumps) -> (x, table, lambda, jumps, status)."},
+     "ysimulate(pair, y0, psi0, s_eval, rtol, atol, max_jumps[, dense_cap]) -> (x, table, lambda, jumps, status)."},
     {NULL, NULL, 0, NULL}
 };
 
