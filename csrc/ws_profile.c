@@ -78,57 +78,31 @@ static int refine_min(side *S, double a, double b, double x0, double *xm, double
     return WS_OK;
 }
 
-/* The lowest and next-lowest local minima of one wheel's gap over the whole
-   wheel.  The search visits every stride-th knot of the wheel's spline (the
-   radius there is a stored value, and the rail is evaluated along a
-   monotone sweep), keeps the discrete minima, and refines those that can
-   matter: a discrete minimum lies above its true one by at most
-   g'' (spacing/2)^2 / 2, a few micrometres for rail-head curvatures, so only
-   candidates within SCAN_MARGIN of the lowest are refined.
-   edge: the lowest lies at the end of the data. */
-typedef struct {
-    double Yb, g;          /* lowest minimum */
-    double Yb2, g2;        /* next-lowest distinct minimum (g2 = +inf if none) */
-    int edge;
-} minima;
+#define GAP_TIE 1e-12
+
+/* ------------------------------------------------------------ the scan */
 
 #define SCAN_MARGIN 2e-5
-#define GAP_TIE 1e-12
 #define MAXCAND 64
 
-static int scan_side(side *S, int stride, minima *m)
+int ws_scan_minima(const ws_spline *w, int j0, int stride, int stop_past,
+                   const ws_scan_ops *ops, ws_minima *m)
 {
-    const ws_spline *w = S->w;
     int n = w->n, j, jp1 = -1, jp2 = -1, nc = 0, c, found = 0;
-    double gp1 = HUGE_VAL, gp2 = HUGE_VAL, best = HUGE_VAL;
+    double gp1 = HUGE_VAL, gp2 = HUGE_VAL, best = HUGE_VAL, ap1 = 0.0;
     int cj[MAXCAND], clo[MAXCAND], chi[MAXCAND];
-    double cg[MAXCAND];
+    double cg[MAXCAND], ca[MAXCAND];
     m->g = m->g2 = HUGE_VAL;
     m->Yb = m->Yb2 = NAN;
+    m->aux = 0.0;
     m->edge = 0;
-    {
-        /* start a sample before the first wheel knot that can be above the
-           rail: Y = y + Yb cos + rho sin increases along the wheel */
-        const ws_spline *r = S->r;
-        double Ylo = r->x[0];
-        int lo = 0, hi = n - 1;
-        while (hi - lo > 1) {
-            int mid = (lo + hi) / 2;
-            if (S->y + w->x[mid] * S->ct + w->f[mid] * S->st < Ylo) lo = mid; else hi = mid;
-        }
-        j = lo - lo % stride - stride;
-        if (j < 0) j = 0;
-    }
+    j = j0;
     for (;;) {
-        double g = HUGE_VAL;
+        double g = HUGE_VAL, a = 0.0;
         int jj = j;               /* -1: the sentinel after the last knot */
         if (jj >= 0) {
-            double Yb = w->x[jj], rho = w->f[jj], zr;
-            double Y = S->y + Yb * S->ct + rho * S->st;
-            if (ws_spline_fast(S->r, Y, &zr) == 0) {
-                g = Yb * S->st - rho * S->ct - zr;
-                found = 1;
-            }
+            if (ops->knot(ops->ctx, jj, &g, &a) == WS_OK) found = 1;
+            else g = HUGE_VAL;
         }
         if (jp1 >= 0 && gp1 < HUGE_VAL && gp1 <= gp2 && gp1 < g) {
             /* a discrete minimum at the previous sample */
@@ -143,37 +117,89 @@ static int scan_side(side *S, int stride, minima *m)
             if (slot >= 0) {
                 cj[slot] = jp1;
                 cg[slot] = gp1;
+                ca[slot] = ap1;
                 clo[slot] = gp2 < HUGE_VAL ? jp2 : -1;
                 chi[slot] = g < HUGE_VAL ? jj : -1;
                 if (gp1 < best) best = gp1;
             }
         }
         gp2 = gp1; jp2 = jp1;
-        gp1 = g; jp1 = jj;
+        gp1 = g; jp1 = jj; ap1 = a;
         if (jj < 0) break;
-        if (g == HUGE_VAL && found && jp2 >= 0 && gp2 == HUGE_VAL) break;   /* past the rail */
+        if (stop_past && g == HUGE_VAL && found && jp2 >= 0 && gp2 == HUGE_VAL) break;
         if (j == n - 1) j = -1;
         else { j += stride; if (j > n - 1) j = n - 1; }
     }
     if (!found || nc == 0) return WS_ENOCONTACT;
     for (c = 0; c < nc; c++) {
-        double xm = w->x[cj[c]], gm = cg[c];
+        double xm = w->x[cj[c]], gm = cg[c], am = ca[c];
         int at_edge = clo[c] < 0 || chi[c] < 0;
-        if (!at_edge && cg[c] <= best + SCAN_MARGIN) {
-            double lo = w->x[clo[c]], hi = w->x[chi[c]], dlo, dhi, gg;
-            if (gap_at(S, lo, &gg, &dlo, NULL, NULL) == WS_OK &&
-                gap_at(S, hi, &gg, &dhi, NULL, NULL) == WS_OK && dlo < 0 && dhi > 0) {
-                if (refine_min(S, lo, hi, xm, &xm, &gm)) { xm = w->x[cj[c]]; gm = cg[c]; }
-            }
+        if (!at_edge && cg[c] <= best + SCAN_MARGIN &&
+            ops->refine(ops->ctx, clo[c], cj[c], chi[c], &xm, &gm, &am) != WS_OK) {
+            /* no bracket or no convergence: the discrete minimum stands */
+            xm = w->x[cj[c]];
+            gm = cg[c];
+            am = ca[c];
         }
         if (gm < m->g) {
-            if (m->g < HUGE_VAL && fabs(m->Yb - xm) > 1e-9) { m->g2 = m->g; m->Yb2 = m->Yb; }
-            m->g = gm; m->Yb = xm; m->edge = at_edge;
-        } else if (gm < m->g2 && fabs(m->Yb - xm) > 1e-9) {
+            if (m->g < HUGE_VAL && fabs(m->Yb - xm) > WS_SAME_POINT) {
+                m->g2 = m->g;
+                m->Yb2 = m->Yb;
+            }
+            m->g = gm; m->Yb = xm; m->aux = am; m->edge = at_edge;
+        } else if (gm < m->g2 && fabs(m->Yb - xm) > WS_SAME_POINT) {
             m->g2 = gm; m->Yb2 = xm;
         }
     }
     return WS_OK;
+}
+
+/* The zero-yaw gap for ws_scan_minima: at the knot itself the radius is a
+   stored value, and the rail is evaluated along a monotone sweep */
+static int knot_gap(void *ctx, int j, double *g, double *aux)
+{
+    side *S = (side *)ctx;
+    double Yb = S->w->x[j], rho = S->w->f[j], zr;
+    double Y = S->y + Yb * S->ct + rho * S->st;
+    (void)aux;
+    if (ws_spline_fast(S->r, Y, &zr)) return WS_EDOMAIN;
+    *g = Yb * S->st - rho * S->ct - zr;
+    return WS_OK;
+}
+
+static int knot_refine(void *ctx, int lo, int j, int hi, double *Yb, double *g, double *aux)
+{
+    side *S = (side *)ctx;
+    const ws_spline *w = S->w;
+    double dlo, dhi, gg;
+    (void)j;
+    (void)aux;
+    if (gap_at(S, w->x[lo], &gg, &dlo, NULL, NULL) != WS_OK ||
+        gap_at(S, w->x[hi], &gg, &dhi, NULL, NULL) != WS_OK || !(dlo < 0 && dhi > 0))
+        return WS_ECONVERGE;
+    return refine_min(S, w->x[lo], w->x[hi], *Yb, Yb, g);
+}
+
+/* The lowest and next-lowest local minima of one wheel's gap at zero yaw
+   (ws_scan_minima), the scan starting a sample before the first wheel knot
+   that can be above the rail. */
+static int scan_side(side *S, int stride, ws_minima *m)
+{
+    const ws_spline *w = S->w, *r = S->r;
+    double Ylo = r->x[0];
+    int lo = 0, hi = w->n - 1, j0;
+    ws_scan_ops ops;
+    /* Y = y + Yb cos + rho sin increases along the wheel */
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (S->y + w->x[mid] * S->ct + w->f[mid] * S->st < Ylo) lo = mid; else hi = mid;
+    }
+    j0 = lo - lo % stride - stride;
+    if (j0 < 0) j0 = 0;
+    ops.knot = knot_gap;
+    ops.refine = knot_refine;
+    ops.ctx = S;
+    return ws_scan_minima(w, j0, stride, 1, &ops, m);
 }
 
 /* The branch followed by the roll iteration is lost: its local minimum
@@ -270,7 +296,7 @@ static int roll_iterate(const ws_pgeom *pg, double y, double *theta, double Yb[2
 }
 
 static int fill_contact(const ws_pgeom *pg, double y, double th, const double Yb[2],
-                        const double G[2], const minima m[2], ws_pcontact2d *c)
+                        const double G[2], const ws_minima m[2], ws_pcontact2d *c)
 {
     int k;
     double ct = cos(th), st = sin(th);
@@ -302,7 +328,7 @@ static int fill_contact(const ws_pgeom *pg, double y, double th, const double Yb
    converges; it costs some twenty scans where the branch iteration needs
    one, and serves where the branch iteration cycles: noisy measured
    profiles whose gap has many near-equal minima. */
-typedef struct { const ws_pgeom *pg; double y; minima m[2]; } gctx;
+typedef struct { const ws_pgeom *pg; double y; ws_minima m[2]; } gctx;
 
 static int global_F(double th, void *ctx, double *F)
 {
@@ -320,7 +346,7 @@ static int global_F(double th, void *ctx, double *F)
 }
 
 static int solve_global(const ws_pgeom *pg, double y, double th0, double *th, double Yb[2],
-                        double G[2], minima m[2])
+                        double G[2], ws_minima m[2])
 {
     gctx c;
     double a = th0 - 1e-3, b = th0 + 1e-3, fa, fb, root;
@@ -361,7 +387,7 @@ static int solve_from(const ws_pgeom *pg, double y, double th, const ws_pcontact
                       ws_pcontact2d *c)
 {
     double Yb[2], G[2], th0;
-    minima m[2];
+    ws_minima m[2];
     side S[2];
     int k, st, outer, edge_hit[2] = {0, 0};
     if (!isfinite(y)) return WS_ENONFINITE;

@@ -33,6 +33,60 @@ typedef struct {
     int stride[2];        /* the search visits every stride-th knot of each wheel    */
 } ws_pgeom;
 
+/* ------------------------------------------------------------ the scan
+ * The global search for the contact of one wheel, shared by the zero-yaw
+ * contact (here) and the yawed one (ws_yaw.c): the wheel's gap function
+ * differs (the generator curve itself, or the envelope of the projected
+ * circles), the search does not.
+ */
+
+/* Two minima of a gap closer than this along the wheel are one point [m] */
+#define WS_SAME_POINT 1e-9
+
+/* The minima one scan finds */
+typedef struct {
+    double Yb, g;     /* lowest minimum: axial coordinate [m], gap [m]                */
+    double aux;       /* the caller's value with it (the circle angle delta with yaw;
+                         0 if the caller keeps none)                                  */
+    double Yb2, g2;   /* next-lowest distinct minimum (g2 = +inf, Yb2 NaN if none)    */
+    int edge;         /* 1: the lowest lies at the end of the data                    */
+} ws_minima;
+
+/* The gap of one wheel as the scan sees it */
+typedef struct {
+    /* the discrete gap at wheel knot j, in the scan's order: WS_OK with *g
+       (and *aux, the caller's value kept with a candidate); nonzero where the
+       knot is not above the rail (*aux then not used) */
+    int (*knot)(void *ctx, int j, double *g, double *aux);
+    /* the local minimum bracketed by knots lo < j < hi, from knot j's
+       discrete one in *Yb, *g, *aux: WS_OK with them refined; nonzero (no
+       bracket, no convergence) and the scan keeps the discrete values */
+    int (*refine)(void *ctx, int lo, int j, int hi, double *Yb, double *g, double *aux);
+    void *ctx;
+} ws_scan_ops;
+
+/*
+ * ws_scan_minima - the lowest and next-lowest local minima of a wheel's gap
+ * over the whole wheel.
+ * Given:    w, the wheel's spline (its knots are visited); j0, the first knot
+ *           visited; stride >= 1 (every stride-th knot, then the last);
+ *           stop_past: 1 stops after two knots off the rail once the wheel
+ *           has been above it (the wheel has left the rail for good: the
+ *           rail's Y increases along the wheel), 0 visits every knot; ops
+ * Returned: m
+ * Status:   0; WS_ENOCONTACT if no knot is above the rail or no discrete
+ *           minimum exists
+ * Notes:    The discrete minima of the visited knots are candidates (the
+ *           lowest 64 kept); a discrete minimum lies above its true one by
+ *           at most g'' (spacing/2)^2 / 2, a few micrometres for rail-head
+ *           curvatures, so only candidates within 2e-5 m of the lowest are
+ *           refined (ops->refine), and a candidate at the end of the data is
+ *           kept as it is and flagged (edge).  ops->knot is called in the
+ *           order of the sweep, so it may carry state from knot to knot.
+ */
+int ws_scan_minima(const ws_spline *w, int j0, int stride, int stop_past,
+                   const ws_scan_ops *ops, ws_minima *m);
+
 /* The contact of both wheels at lateral displacement y, zero yaw */
 typedef struct {
     double y;                  /* lateral displacement of the centre               [m]   */

@@ -128,108 +128,86 @@ static int refine_min(yside *S, double a, double b, double x0, double *dl, doubl
     return WS_OK;
 }
 
+#define SAME_POINT WS_SAME_POINT
+
+/* The envelope's gap for ws_scan_minima (the scan of ws_profile.c, with the
+   circle angle delta as the value kept with each candidate) */
 typedef struct {
-    double Yb, g, dl;       /* lowest minimum */
-    double Yb2, g2;         /* next-lowest distinct minimum (g2 = +inf if none) */
-    int edge;
-} yminima;
+    yside *S;
+    int stride;
+    int first;      /* no knot visited yet                      */
+    double dl;      /* delta at the last knot above the rail    */
+} yscan;
 
-#define SCAN_MARGIN 2e-5
-#define MAXCAND 64
-#define SAME_POINT 1e-9
-
-/* All discrete minima of G over the visited knots, those within SCAN_MARGIN
-   of the lowest refined, as ws_profile.c's scan does at zero yaw.  With
-   ref_Yb finite, the minimum at ref_Yb is skipped when choosing the second
-   (it is the contact itself). */
-static int scan_side(yside *S, int stride, yminima *m)
+static int yknot(void *ctx, int j, double *g, double *aux)
 {
+    yscan *Y = (yscan *)ctx;
+    yside *S = Y->S;
     const ws_spline *w = S->w;
-    int n = w->n, j, jp1 = -1, jp2 = -1, nc = 0, c, found = 0;
-    double gp1 = HUGE_VAL, gp2 = HUGE_VAL, best = HUGE_VAL, dl = 0.0, dlp1 = 0.0;
-    int cj[MAXCAND], clo[MAXCAND], chi[MAXCAND];
-    double cg[MAXCAND], cdl[MAXCAND];
-    m->g = m->g2 = HUGE_VAL;
-    m->Yb = m->Yb2 = NAN;
-    m->dl = 0.0;
-    m->edge = 0;
-    j = 0;
-    for (;;) {
-        double g = HUGE_VAL, dlj = dl;
-        int jj = j;
-        if (jj >= 0) {
-            ypt o;
-            /* one evaluation per knot: delta moves little from knot to knot,
-               and the quadratic model's minimum is off by O(step^3), far
-               below SCAN_MARGIN; candidates are refined properly below */
-            /* the rail's interval, guessed from the previous knot's: the
-               sweep moves several rail intervals per wheel knot visited */
-            if (jp1 >= 0 && S->hr + 2 * stride < S->r->n - 1) S->hr += stride;
-            if (eval_pt(S, w->x[jj], w->f[jj], 0.0, 0.0, dlj, 0, &o) == WS_OK) {
-                double step = o.gdd > 0.0 ? -o.gd / o.gdd : HUGE_VAL;
-                if (fabs(step) < 1e-3) {
-                    g = o.g - 0.5 * o.gd * o.gd / o.gdd;
-                    dlj += step;
-                    dl = dlj;
-                    found = 1;
-                } else {
-                    /* the quadratic model is only good near its minimum:
-                       Newton from the circle's bottom */
-                    dlj = 0.0;
-                    if (circle_min(S, w->x[jj], w->f[jj], 0.0, 0.0, &dlj, 0, &o) == WS_OK) {
-                        g = o.g;
-                        dl = dlj;
-                        found = 1;
-                    }
-                }
-            } else {
-                dl = dlj = 0.0;   /* off the rail: restart from the bottom */
+    double dlj = Y->dl;
+    int st = WS_EDOMAIN;
+    ypt o;
+    /* one evaluation per knot: delta moves little from knot to knot, and
+       the quadratic model's minimum is off by O(step^3), far below the
+       scan's refinement margin; candidates are refined properly */
+    /* the rail's interval, guessed from the previous knot's: the sweep
+       moves several rail intervals per wheel knot visited */
+    if (!Y->first && S->hr + 2 * Y->stride < S->r->n - 1) S->hr += Y->stride;
+    Y->first = 0;
+    if (eval_pt(S, w->x[j], w->f[j], 0.0, 0.0, dlj, 0, &o) == WS_OK) {
+        double step = o.gdd > 0.0 ? -o.gd / o.gdd : HUGE_VAL;
+        if (fabs(step) < 1e-3) {
+            *g = o.g - 0.5 * o.gd * o.gd / o.gdd;
+            dlj += step;
+            Y->dl = dlj;
+            st = WS_OK;
+        } else {
+            /* the quadratic model is only good near its minimum: Newton
+               from the circle's bottom */
+            dlj = 0.0;
+            if (circle_min(S, w->x[j], w->f[j], 0.0, 0.0, &dlj, 0, &o) == WS_OK) {
+                *g = o.g;
+                Y->dl = dlj;
+                st = WS_OK;
             }
         }
-        if (jp1 >= 0 && gp1 < HUGE_VAL && gp1 <= gp2 && gp1 < g) {
-            int slot = nc;
-            if (nc == MAXCAND) {
-                int worst = 0;
-                for (c = 1; c < nc; c++) if (cg[c] > cg[worst]) worst = c;
-                slot = cg[worst] > gp1 ? worst : -1;
-            } else {
-                nc++;
-            }
-            if (slot >= 0) {
-                cj[slot] = jp1;
-                cg[slot] = gp1;
-                cdl[slot] = dlp1;
-                clo[slot] = gp2 < HUGE_VAL ? jp2 : -1;
-                chi[slot] = g < HUGE_VAL ? jj : -1;
-                if (gp1 < best) best = gp1;
-            }
-        }
-        gp2 = gp1; jp2 = jp1;
-        gp1 = g; jp1 = jj; dlp1 = dlj;
-        if (jj < 0) break;
-        if (j == n - 1) j = -1;
-        else { j += stride; if (j > n - 1) j = n - 1; }
+    } else {
+        Y->dl = 0.0;    /* off the rail: restart from the bottom */
     }
-    if (!found || nc == 0) return WS_ENOCONTACT;
-    for (c = 0; c < nc; c++) {
-        double xm = w->x[cj[c]], gm = cg[c], d = cdl[c];
-        int at_edge = clo[c] < 0 || chi[c] < 0;
-        if (!at_edge && cg[c] <= best + SCAN_MARGIN) {
-            double lo = w->x[clo[c]], hi = w->x[chi[c]], dlo, dhi, gg, d1 = d, d2 = d, d0 = d;
-            if (env_at(S, lo, &d1, &gg, &dlo, NULL, NULL) == WS_OK &&
-                env_at(S, hi, &d2, &gg, &dhi, NULL, NULL) == WS_OK && dlo < 0 && dhi > 0) {
-                if (refine_min(S, lo, hi, xm, &d0, &xm, &gm) == WS_OK) d = d0;
-                else { xm = w->x[cj[c]]; gm = cg[c]; }
-            }
-        }
-        if (gm < m->g) {
-            if (m->g < HUGE_VAL && fabs(m->Yb - xm) > SAME_POINT) { m->g2 = m->g; m->Yb2 = m->Yb; }
-            m->g = gm; m->Yb = xm; m->dl = d; m->edge = at_edge;
-        } else if (gm < m->g2 && fabs(m->Yb - xm) > SAME_POINT) {
-            m->g2 = gm; m->Yb2 = xm;
-        }
-    }
+    *aux = dlj;
+    return st;
+}
+
+static int yrefine(void *ctx, int lo, int j, int hi, double *Yb, double *g, double *aux)
+{
+    yside *S = ((yscan *)ctx)->S;
+    const ws_spline *w = S->w;
+    double dlo, dhi, gg, d1 = *aux, d2 = *aux, d0 = *aux;
+    int st;
+    (void)j;
+    if (env_at(S, w->x[lo], &d1, &gg, &dlo, NULL, NULL) != WS_OK ||
+        env_at(S, w->x[hi], &d2, &gg, &dhi, NULL, NULL) != WS_OK || !(dlo < 0 && dhi > 0))
+        return WS_ECONVERGE;
+    if ((st = refine_min(S, w->x[lo], w->x[hi], *Yb, &d0, Yb, g))) return st;
+    *aux = d0;
     return WS_OK;
+}
+
+/* The lowest and next-lowest minima of the envelope's gap over the whole
+   wheel, every knot visited from the first (no early stop); m->aux is delta
+   at the lowest. */
+static int scan_side(yside *S, int stride, ws_minima *m)
+{
+    yscan Y;
+    ws_scan_ops ops;
+    Y.S = S;
+    Y.stride = stride;
+    Y.first = 1;
+    Y.dl = 0.0;
+    ops.knot = yknot;
+    ops.refine = yrefine;
+    ops.ctx = &Y;
+    return ws_scan_minima(S->w, 0, stride, 0, &ops, m);
 }
 
 #define BRANCH_LOST 1000
@@ -507,7 +485,7 @@ int ws_ycontact_solve(const ws_pgeom *pg, double y, double psi, const ws_ycontac
                       ws_ycontact *c)
 {
     double Yb[2], dl[2], G[2], th = 0.0;
-    yminima m[2];
+    ws_minima m[2];
     yside S[2];
     int k, st, outer, edge_hit[2] = {0, 0}, hint[4] = {0, 0, 0, 0};
     if ((st = check_pose(y, psi))) return st;
@@ -520,7 +498,7 @@ int ws_ycontact_solve(const ws_pgeom *pg, double y, double psi, const ws_ycontac
             side_setup(&S[k], pg, k, y, psi, th);
             if ((st = scan_side(&S[k], pg->stride[k], &m[k]))) return st;
             Yb[k] = m[k].Yb;
-            dl[k] = m[k].dl;
+            dl[k] = m[k].aux;
         }
     }
     /* the branch logic of ws_profile.c's solve: iterate the roll on tracked
@@ -533,7 +511,7 @@ int ws_ycontact_solve(const ws_pgeom *pg, double y, double psi, const ws_ycontac
                 side_setup(&S[k], pg, k, y, psi, th);
                 if ((st = scan_side(&S[k], pg->stride[k], &m[k]))) return st;
                 Yb[k] = m[k].Yb;
-                dl[k] = m[k].dl;
+                dl[k] = m[k].aux;
             }
             continue;
         }
@@ -551,7 +529,7 @@ int ws_ycontact_solve(const ws_pgeom *pg, double y, double psi, const ws_ycontac
                     continue;
                 }
                 Yb[k] = m[k].Yb;
-                dl[k] = m[k].dl;
+                dl[k] = m[k].aux;
                 same = 0;
             } else if (fabs(m[k].Yb - Yb[k]) <= SAME_POINT) {
                 m[k].Yb = Yb[k];
@@ -583,7 +561,7 @@ static int scan_other(const ws_pgeom *pg, const ws_ycontact *c, double dg[2], do
     int k, st;
     for (k = 0; k < 2; k++) {
         yside S;
-        yminima m;
+        ws_minima m;
         double gc;
         memset(&S, 0, sizeof S);
         side_setup(&S, pg, k, c->y, c->psi, c->roll);
@@ -592,7 +570,7 @@ static int scan_other(const ws_pgeom *pg, const ws_ycontact *c, double dg[2], do
         if (fabs(m.Yb - c->wheel_axial[k]) > SAME_POINT) {
             dg[k] = m.g - gc;
             Yb2[k] = m.Yb;
-            dl2[k] = m.dl;
+            dl2[k] = m.aux;
         } else {
             dg[k] = m.g2 < HUGE_VAL ? m.g2 - gc : HUGE_VAL;
             Yb2[k] = m.g2 < HUGE_VAL ? m.Yb2 : NAN;
