@@ -457,8 +457,9 @@ static int check_pose(double y, double psi)
     return WS_OK;
 }
 
-int ws_ycontact_track(const ws_pgeom *pg, double y, double psi, const ws_ycontact *from,
-                      ws_ycontact *c)
+/* ws_ycontact_track, or with nested the nested iterations alone */
+static int track(const ws_pgeom *pg, double y, double psi, const ws_ycontact *from,
+                 ws_ycontact *c, int nested)
 {
     double Yb[2], dl[2], G[2], th;
     int hint[4], st = check_pose(y, psi);
@@ -467,7 +468,7 @@ int ws_ycontact_track(const ws_pgeom *pg, double y, double psi, const ws_ycontac
     Yb[0] = from->wheel_axial[0]; Yb[1] = from->wheel_axial[1];
     dl[0] = from->delta[0]; dl[1] = from->delta[1];
     memcpy(hint, from->hint, sizeof hint);
-    st = joint_track(pg, y, psi, &th, Yb, dl, G, hint);
+    st = nested ? BRANCH_LOST : joint_track(pg, y, psi, &th, Yb, dl, G, hint);
     if (st) {
         /* the nested iterations from the same seed */
         th = from->roll;
@@ -479,6 +480,12 @@ int ws_ycontact_track(const ws_pgeom *pg, double y, double psi, const ws_ycontac
     if (st == BRANCH_LOST) return WS_ECONVERGE;
     if (st) return st;
     return fill(pg, y, psi, th, Yb, dl, G, hint, c);
+}
+
+int ws_ycontact_track(const ws_pgeom *pg, double y, double psi, const ws_ycontact *from,
+                      ws_ycontact *c)
+{
+    return track(pg, y, psi, from, c, 0);
 }
 
 int ws_ycontact_solve(const ws_pgeom *pg, double y, double psi, const ws_ycontact *near,
@@ -622,6 +629,7 @@ int ws_yrates(const ws_ycontact *c, double v, double r[5])
    next evaluation, so every right-hand side stays on one branch. */
 typedef struct {
     const ws_pgeom *pg;
+    int nested;             /* ws_ymotion_opts.nested                   */
     ws_ycontact cur;
     /* the event function scans globally only where the integration has
        not been before (each accepted step's end); inside a step (the root
@@ -648,7 +656,7 @@ static int other_track(ymctx *m, const ws_ycontact *c, int k, double *dg)
 
 static int ym_contact(ymctx *m, const double *x, ws_ycontact *c)
 {
-    int st = ws_ycontact_track(m->pg, x[0], x[1], &m->cur, c);
+    int st = track(m->pg, x[0], x[1], &m->cur, c, m->nested);
     if (st < 0) return st;
     m->cur = *c;
     return WS_OK;
@@ -740,7 +748,7 @@ static int ym_switch(ymctx *m, const double *x, double s, int k, ws_yjump *jumps
     if (!isfinite(Yb2[k])) return WS_ECONVERGE;
     seed = c;
     seed.wheel_axial[k] = Yb2[k];
-    if ((st = ws_ycontact_track(m->pg, x[0], x[1], &seed, &m->cur)) < 0) return st;
+    if ((st = track(m->pg, x[0], x[1], &seed, &m->cur, m->nested)) < 0) return st;
     if (fabs(m->cur.wheel_axial[k] - Yb2[k]) > 1e-6) return WS_ECONVERGE;
     if (*njumps < cap_jumps && jumps) {
         ws_yjump *j = &jumps[*njumps];
@@ -757,9 +765,9 @@ static int ym_switch(ymctx *m, const double *x, double s, int k, ws_yjump *jumps
 /* The contact at pose x on the branch of `prev` (a sample of the same
    smooth piece), or by a global solve where the branch is too far. */
 static int sample_contact(const ws_pgeom *pg, const double *x, const ws_ycontact *prev,
-                          ws_ycontact *c)
+                          ws_ycontact *c, int nested)
 {
-    int st = ws_ycontact_track(pg, x[0], x[1], prev, c);
+    int st = track(pg, x[0], x[1], prev, c, nested);
     if (st >= 0) return WS_OK;
     st = ws_ycontact_solve(pg, x[0], x[1], prev, c);
     return st < 0 ? st : WS_OK;
@@ -769,7 +777,7 @@ static int sample_contact(const ws_pgeom *pg, const double *x, const ws_ycontact
    are in ux: tracked from the piece's start contact seg, then from sample
    to sample along the branch. */
 static int piece_contacts(const ws_pgeom *pg, const ws_ycontact *seg, const double *u, long i0,
-                          long i1, double *ux, ws_ycontact *uc)
+                          long i1, double *ux, ws_ycontact *uc, int nested)
 {
     long i;
     for (i = i0; i < i1; i++) {
@@ -782,7 +790,7 @@ static int piece_contacts(const ws_pgeom *pg, const ws_ycontact *seg, const doub
             uc[i] = uc[i - 1];
             continue;
         }
-        sc = sample_contact(pg, ux + 2 * i, i == i0 ? seg : &uc[i - 1], &uc[i]);
+        sc = sample_contact(pg, ux + 2 * i, i == i0 ? seg : &uc[i - 1], &uc[i], nested);
         if (sc) return sc;
     }
     return WS_OK;
@@ -819,6 +827,7 @@ static int ym_run(const ws_pgeom *pg, const ws_ycontact *c0, const ws_ymotion_op
     long done = 0;
     *njumps = 0;
     m.pg = pg;
+    m.nested = o->nested;
     m.cur = *c0;
     m.s_scan = -HUGE_VAL;
     x[0] = c0->y; x[1] = c0->psi;
@@ -847,7 +856,8 @@ static int ym_run(const ws_pgeom *pg, const ws_ycontact *c0, const ws_ymotion_op
             ds->s_end[ds->npiece++] = out.t_final;
         }
         done += out.n_eval_done;
-        if (uc && (st2 = piece_contacts(pg, &seg, u, before, done, ux, uc))) return st2;
+        if (uc && (st2 = piece_contacts(pg, &seg, u, before, done, ux, uc, o->nested)))
+            return st2;
         if (st == WS_OK) {
             if (stop_psi) return WS_ENOORBIT;
             s = s_end;
@@ -865,7 +875,7 @@ static int ym_run(const ws_pgeom *pg, const ws_ycontact *c0, const ws_ymotion_op
     /* a sample at s_end itself when the last piece ended there by a jump */
     for (; done < n; done++) {
         ux[2 * done] = x[0]; ux[2 * done + 1] = x[1];
-        if (uc && (st = sample_contact(pg, x, &m.cur, &uc[done]))) return st;
+        if (uc && (st = sample_contact(pg, x, &m.cur, &uc[done], o->nested))) return st;
     }
     *s_fin = s;
     x_fin[0] = x[0]; x_fin[1] = x[1];
@@ -950,7 +960,7 @@ static void mirror(ws_ycontact *c)
    a run's stored dense output: the same steps and the same tracking from
    the same piece start contacts as a second integration would give. */
 static int store_samples(const ws_pgeom *pg, const ymstore *ds, const double *u, long n,
-                         double *ux, ws_ycontact *uc)
+                         double *ux, ws_ycontact *uc, int nested)
 {
     long i = 0, r, rend;
     int q, st;
@@ -969,7 +979,7 @@ static int store_samples(const ws_pgeom *pg, const ymstore *ds, const double *u,
             }
             ws_ode_dense_record(rec, 2, u[i], ux + 2 * i);
         }
-        if (uc && (st = piece_contacts(pg, &ds->c0[q], u, i0, i, ux, uc))) return st;
+        if (uc && (st = piece_contacts(pg, &ds->c0[q], u, i0, i, ux, uc, nested))) return st;
     }
     return i == n ? WS_OK : WS_ECONVERGE;
 }
@@ -1020,7 +1030,7 @@ int ws_ysimulate(const ws_pgeom *pg, double y0, double psi0, const double *s_eva
     qsort(work, (size_t)n, sizeof *work, cmp_sample);
     for (i = 0; i < n; i++) uwork[i] = work[i].u;
     if (ds)
-        st = store_samples(pg, ds, uwork, n, uwork + n, cout);
+        st = store_samples(pg, ds, uwork, n, uwork + n, cout, opts->nested);
     else
         st = ym_run(pg, &c1, opts, 0, half, uwork, n, uwork + n, cout, &sfin, x, NULL, 0, &nj0,
                     NULL);

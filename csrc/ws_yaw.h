@@ -113,6 +113,9 @@ typedef struct {
     double rtol, atol;    /* DOP853 tolerances on (y, psi) [1], [m or rad]      */
     int max_jumps;        /* a motion with more contact jumps stops (WS_EMAXSTEPS) */
     long max_steps;       /* per smooth piece                                   */
+    int nested;           /* 1: follow the contact by the nested iterations alone
+                             (roll around Yb around delta: slower, the reference
+                             of the joint Newton step); 0: joint Newton first   */
 } ws_ymotion_opts;
 
 /* One contact jump found on a motion */

@@ -1072,7 +1072,7 @@ fail:
     return result;
 }
 
-static int ym_opts(double rtol, double atol, int max_jumps, ws_ymotion_opts *o)
+static int ym_opts(double rtol, double atol, int max_jumps, int nested, ws_ymotion_opts *o)
 {
     if (!(rtol >= 1e-14 && rtol < 1e-2) || !(atol >= 0.0 && isfinite(atol)) ||
         max_jumps < 0 || max_jumps > 1000000) {
@@ -1081,6 +1081,7 @@ static int ym_opts(double rtol, double atol, int max_jumps, ws_ymotion_opts *o)
         return -1;
     }
     o->rtol = rtol; o->atol = atol; o->max_jumps = max_jumps; o->max_steps = 200000;
+    o->nested = nested != 0;
     return 0;
 }
 
@@ -1089,7 +1090,18 @@ static int ym_opts(double rtol, double atol, int max_jumps, ws_ymotion_opts *o)
    the half orbit twice) */
 #define YD_CAP 4096
 
-/* ywavelength(pair, y_max, rtol, atol, max_jumps) -> (lambda, y_min, njumps, status) */
+static int dense_cap_ok(long cap_d)
+{
+    if (cap_d < 0 || cap_d > 1000000) {
+        PyErr_SetString(PyExc_ValueError, "dense_cap must be in [0, 1e6]");
+        return -1;
+    }
+    return 0;
+}
+
+/* ywavelength(pair, y_max, rtol, atol, max_jumps[, dense_cap[, nested]])
+   -> (lambda, y_min, njumps, status); dense_cap (default YD_CAP) and nested
+   (default 0) as for ysimulate */
 static PyObject *py_ywavelength(PyObject *self, PyObject *args)
 {
     PyObject *cap, *ao, *result = NULL;
@@ -1097,12 +1109,14 @@ static PyObject *py_ywavelength(PyObject *self, PyObject *args)
     ws_pgeom *pg;
     ws_ymotion_opts o;
     double rtol, atol, *dwork = NULL;
-    int maxj;
+    int maxj, nested = 0;
+    long cap_d = YD_CAP;
     npy_intp n, i, dims[1];
     (void)self;
-    if (!PyArg_ParseTuple(args, "OOddi", &cap, &ao, &rtol, &atol, &maxj)) return NULL;
+    if (!PyArg_ParseTuple(args, "OOddi|li", &cap, &ao, &rtol, &atol, &maxj, &cap_d, &nested))
+        return NULL;
     if ((pg = pair_get(cap)) == NULL) return NULL;
-    if (ym_opts(rtol, atol, maxj, &o)) return NULL;
+    if (ym_opts(rtol, atol, maxj, nested, &o) || dense_cap_ok(cap_d)) return NULL;
     a = (PyArrayObject *)PyArray_FROMANY(ao, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
     if (!a) return NULL;
     n = dims[0] = PyArray_DIM(a, 0);
@@ -1112,13 +1126,15 @@ static PyObject *py_ywavelength(PyObject *self, PyObject *args)
     stat = (PyArrayObject *)PyArray_EMPTY(1, dims, NPY_INT, 0);
     if (!lam || !ymin || !nj || !stat) goto fail;
     /* the dense store of ysimulate, so that both take the same steps */
-    dwork = PyMem_RawMalloc((size_t)YD_CAP * WS_ODE_DENSE_LEN(2) * sizeof *dwork);
-    if (!dwork) { PyErr_NoMemory(); goto fail; }
+    if (cap_d > 0) {
+        dwork = PyMem_RawMalloc((size_t)cap_d * WS_ODE_DENSE_LEN(2) * sizeof *dwork);
+        if (!dwork) { PyErr_NoMemory(); goto fail; }
+    }
     Py_BEGIN_ALLOW_THREADS
     for (i = 0; i < n; i++) {
         double *L = (double *)PyArray_DATA(lam) + i, *m = (double *)PyArray_DATA(ymin) + i;
         int *k = (int *)PyArray_DATA(nj) + i;
-        int st = ws_ywavelength(pg, ((const double *)PyArray_DATA(a))[i], &o, dwork, YD_CAP, L,
+        int st = ws_ywavelength(pg, ((const double *)PyArray_DATA(a))[i], &o, dwork, cap_d, L,
                                 m, NULL, 0, k);
         ((int *)PyArray_DATA(stat))[i] = st;
         if (st < 0) *L = *m = NAN;
@@ -1133,9 +1149,11 @@ fail:
 
 #define YJ_CAP 100000
 
-/* ysimulate(pair, y0, psi0, s_eval, rtol, atol, max_jumps[, dense_cap])
+/* ysimulate(pair, y0, psi0, s_eval, rtol, atol, max_jumps[, dense_cap[, nested]])
    -> (x (n, 2), table (n, 32), lambda, jumps (nj, 6), status);
-   dense_cap = 0 integrates the half orbit twice (the reference path) */
+   dense_cap = 0 integrates the half orbit twice, nested = 1 follows the
+   contact by the nested iterations alone: both together are the slow path
+   that the single integration and the joint Newton step replace */
 static PyObject *py_ysimulate(PyObject *self, PyObject *args)
 {
     PyObject *cap, *so, *result = NULL;
@@ -1146,18 +1164,15 @@ static PyObject *py_ysimulate(PyObject *self, PyObject *args)
     ws_yjump *jumps = NULL;
     ws_ysample *work = NULL;
     double y0, psi0, rtol, atol, lam = NAN, *uwork = NULL, *dwork = NULL;
-    int maxj, nj = 0, st = 0, cap_j;
+    int maxj, nj = 0, st = 0, cap_j, nested = 0;
     long cap_d = YD_CAP;
     npy_intp n, i, dims[2];
     (void)self;
-    if (!PyArg_ParseTuple(args, "OddOddi|l", &cap, &y0, &psi0, &so, &rtol, &atol, &maxj, &cap_d))
+    if (!PyArg_ParseTuple(args, "OddOddi|li", &cap, &y0, &psi0, &so, &rtol, &atol, &maxj, &cap_d,
+                          &nested))
         return NULL;
-    if (cap_d < 0 || cap_d > 1000000) {
-        PyErr_SetString(PyExc_ValueError, "dense_cap must be in [0, 1e6]");
-        return NULL;
-    }
     if ((pg = pair_get(cap)) == NULL) return NULL;
-    if (ym_opts(rtol, atol, maxj, &o)) return NULL;
+    if (ym_opts(rtol, atol, maxj, nested, &o) || dense_cap_ok(cap_d)) return NULL;
     s = (PyArrayObject *)PyArray_FROMANY(so, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
     if (!s) return NULL;
     n = PyArray_DIM(s, 0);
@@ -1224,9 +1239,9 @@ static PyMethodDef METHODS[] = {
     {"ycontact", py_ycontact, METH_VARARGS,
      "ycontact(pair, y, psi[, v]) -> (table, rates or None, status): 3D contact with yaw."},
     {"ywavelength", py_ywavelength, METH_VARARGS,
-     "ywavelength(pair, y_max, rtol, atol, max_jumps) -> (lambda, y_min, njumps, status)."},
+     "ywavelength(pair, y_max, rtol, atol, max_jumps[, dense_cap[, nested]]) -> (lambda, y_min, njumps, status)."},
     {"ysimulate", py_ysimulate, METH_VARARGS,
-     "ysimulate(pair, y0, psi0, s_eval, rtol, atol, max_jumps[, dense_cap]) -> (x, table, lambda, jumps, status)."},
+     "ysimulate(pair, y0, psi0, s_eval, rtol, atol, max_jumps[, dense_cap[, nested]]) -> (x, table, lambda, jumps, status)."},
     {NULL, NULL, 0, NULL}
 };
 
