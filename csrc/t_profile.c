@@ -229,10 +229,109 @@ static void t_jump(void)
     if (nj == 2) viv(side[0] + side[1], 1, "ws_pcontact2d_table", "one jump per wheel");
 }
 
+/* ws_scan_minima on a gap of known minima: the double well
+   g = A ((x/a)^2 - 1)^2 + B x/a, "above the rail" for x < 0.05 only.  Its
+   minima are the roots of 4 A u^3 - 4 A u + B = 0 (u = x/a) near -1 (the
+   lower, B > 0) and +1, found here by bisection. */
+typedef struct { double A, B, a, xoff; int calls; } well;
+
+static double well_g(const well *W, double x)
+{
+    double u = x / W->a;
+    return W->A * (u * u - 1) * (u * u - 1) + W->B * u;
+}
+
+static double well_dg(const well *W, double x)
+{
+    double u = x / W->a;
+    return (4 * W->A * u * (u * u - 1) + W->B) / W->a;
+}
+
+static int well_knot(void *ctx, int j, double *g, double *aux)
+{
+    well *W = (well *)ctx;
+    double x = -0.06 + 0.12 * j / (NP - 1);
+    W->calls++;
+    *aux = -1.0;
+    if (x > W->xoff) return WS_EDOMAIN;
+    *g = well_g(W, x);
+    return WS_OK;
+}
+
+static int well_refine(void *ctx, int lo, int j, int hi, double *Yb, double *g, double *aux)
+{
+    well *W = (well *)ctx;
+    double a = -0.06 + 0.12 * lo / (NP - 1), b = -0.06 + 0.12 * hi / (NP - 1);
+    int it;
+    (void)j;
+    if (!(well_dg(W, a) < 0 && well_dg(W, b) > 0)) return WS_ECONVERGE;
+    for (it = 0; it < 200 && b - a > 1e-15; it++) {
+        double m = 0.5 * (a + b);
+        if (well_dg(W, m) < 0) a = m; else b = m;
+    }
+    *Yb = 0.5 * (a + b);
+    *g = well_g(W, *Yb);
+    *aux = 7.0;
+    return WS_OK;
+}
+
+static double cubic_root(double A, double B, double lo, double hi)
+{
+    int it;
+    for (it = 0; it < 200; it++) {
+        double m = 0.5 * (lo + hi), f = 4 * A * m * m * m - 4 * A * m + B;
+        double flo = 4 * A * lo * lo * lo - 4 * A * lo + B;
+        if ((f > 0) == (flo > 0)) lo = m; else hi = m;
+    }
+    return 0.5 * (lo + hi);
+}
+
+static void t_scan_minima(void)
+{
+    ws_spline w;
+    ws_minima m;
+    ws_scan_ops ops;
+    well wl = {1e-3, 5e-6, 0.02, 0.05, 0};
+    double u1 = cubic_root(1e-3, 5e-6, -1.5, -0.5), u2 = cubic_root(1e-3, 5e-6, 0.5, 1.5);
+    int i, all;
+    for (i = 0; i < NP; i++) { X[0][i] = -0.06 + 0.12 * i / (NP - 1); F[0][i] = 0.0; }
+    viv(ws_spline_init(&w, X[0], F[0], NP, W[0]), WS_OK, "ws_spline_init", "scan wheel");
+    ops.knot = well_knot;
+    ops.refine = well_refine;
+    ops.ctx = &wl;
+    viv(ws_scan_minima(&w, 0, 3, 0, &ops, &m), WS_OK, "ws_scan_minima", "double well");
+    all = wl.calls;
+    vvd(m.Yb, u1 * wl.a, 1e-12, "ws_scan_minima", "lowest minimum");
+    vvd(m.g, well_g(&wl, u1 * wl.a), 1e-15, "ws_scan_minima", "its gap");
+    vvd(m.Yb2, u2 * wl.a, 1e-12, "ws_scan_minima", "second minimum");
+    vvd(m.g2, well_g(&wl, u2 * wl.a), 1e-15, "ws_scan_minima", "its gap");
+    vvd(m.aux, 7.0, 0, "ws_scan_minima", "the refined candidate's value");
+    viv(m.edge, 0, "ws_scan_minima", "not at an edge");
+    /* every stride-th knot and the last one */
+    viv(all, (NP - 1) / 3 + 1 + ((NP - 1) % 3 != 0), "ws_scan_minima", "knots visited");
+    wl.calls = 0;
+    viv(ws_scan_minima(&w, 0, 3, 1, &ops, &m), WS_OK, "ws_scan_minima", "stop past the rail");
+    vvd(m.Yb, u1 * wl.a, 1e-12, "ws_scan_minima", "lowest minimum, stopping early");
+    /* x <= 0.05 are knots 0..514 (every 3rd: 0..513), then two off the rail */
+    viv(wl.calls, 513 / 3 + 1 + 2, "ws_scan_minima", "stops two knots past the rail");
+    /* a tilt beyond 2e-5 between the wells: the upper one is not refined */
+    wl.B = 2e-4;
+    wl.calls = 0;
+    u1 = cubic_root(1e-3, 2e-4, -1.5, -0.5);
+    viv(ws_scan_minima(&w, 0, 3, 0, &ops, &m), WS_OK, "ws_scan_minima", "tilted well");
+    vvd(m.Yb, u1 * wl.a, 1e-12, "ws_scan_minima", "lowest of a tilted well");
+    vvd(fmod(fabs(m.Yb2 + 0.06) / (0.36 / (NP - 1)) + 0.5, 1.0), 0.5, 1e-9, "ws_scan_minima",
+        "the far one stays at its knot");
+    /* nowhere above the rail */
+    wl.xoff = -1.0;
+    viv(ws_scan_minima(&w, 0, 3, 0, &ops, &m), WS_ENOCONTACT, "ws_scan_minima", "no contact");
+}
+
 int main(int argc, char **argv)
 {
     (void)argv;
     verbose = argc > 1;
+    t_scan_minima();
     t_spline();
     t_bicone();
     t_en15302_linear();

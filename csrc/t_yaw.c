@@ -143,7 +143,7 @@ static void t_bicone_wavelength(void)
     ws_geometry g;
     ws_pgeom pg;
     ws_orbit_info oi;
-    ws_ymotion_opts o = {1e-11, 1e-14, 10, 100000};
+    ws_ymotion_opts o = {1e-11, 1e-14, 10, 100000, 0};
     double lam, ymin, amp[3] = {1e-3, 3e-3, 6e-3};
     int i, nj;
     ws_geometry_init(&g, atan(0.2), 0.75, 0.46, 0.3);
@@ -158,6 +158,91 @@ static void t_bicone_wavelength(void)
     }
 }
 
+/* The contact followed from a neighbouring pose (ws_ycontact_track: the
+   joint Newton step) against the global solve at the pose itself (a scan,
+   the nested iterations and the verifying scan), on a curved tread with
+   yaw. */
+static void t_track_is_solve(void)
+{
+    ws_geometry g;
+    ws_pgeom pg;
+    ws_ycontact seed, c, ref;
+    double emax = 0, dmax = 0;
+    int i, j, k, q;
+    ws_geometry_init(&g, atan(0.05), 0.75, 0.46, 0.3);
+    pair(&g, &pg, 5e-4, 1.5);
+    for (i = -6; i <= 6; i++) {
+        for (j = -4; j <= 4; j++) {
+            double y = 1e-3 * i, psi = 5e-3 * j;
+            viv(ws_ycontact_solve(&pg, y - 3e-4, psi - 2e-3, NULL, &seed), WS_OK,
+                "ws_ycontact_solve", "seed");
+            viv(ws_ycontact_track(&pg, y, psi, &seed, &c), WS_OK, "ws_ycontact_track", "status");
+            viv(ws_ycontact_solve(&pg, y, psi, NULL, &ref), WS_OK, "ws_ycontact_solve", "pose");
+            emax = fmax(emax, fabs(c.roll - ref.roll));
+            emax = fmax(emax, fabs(c.zc - ref.zc));
+            for (k = 0; k < 2; k++) {
+                emax = fmax(emax, fabs(c.wheel_axial[k] - ref.wheel_axial[k]));
+                emax = fmax(emax, fabs(c.rolling_radius[k] - ref.rolling_radius[k]));
+                emax = fmax(emax, fabs(c.shift[k] - ref.shift[k]));
+                dmax = fmax(dmax, fabs(c.delta[k] - ref.delta[k]));
+                for (q = 0; q < 3; q++) {
+                    emax = fmax(emax, fabs(c.p[k][q] - ref.p[k][q]));
+                    dmax = fmax(dmax, fabs(c.normal[k][q] - ref.normal[k][q]));
+                }
+            }
+        }
+    }
+    vvd(emax, 0, 1e-12, "ws_ycontact_track", "= ws_ycontact_solve: roll, height, points, radii");
+    vvd(dmax, 0, 1e-11, "ws_ycontact_track", "= ws_ycontact_solve: delta, normals");
+}
+
+#define NS 301
+static double DW[4096 * WS_ODE_DENSE_LEN(2)], UW[3 * NS], XO[2 * NS], XR[2 * NS], SE[NS];
+static ws_ysample SW[NS];
+static ws_ycontact CO[NS], CR[NS];
+
+/* ws_ysimulate's single integration against its slow path (the half orbit
+   integrated twice, the contact by the nested iterations) and the bicone's
+   orbit: lambda (its wavelength, to the quadrature's accuracy), the turn at
+   -y_max half a wavelength on. */
+static void t_ysimulate(void)
+{
+    ws_geometry g;
+    ws_pgeom pg;
+    ws_orbit_info oi;
+    ws_ymotion_opts o = {1e-11, 1e-14, 10, 100000, 0}, slow = {1e-11, 1e-14, 10, 100000, 1};
+    double lam, lamr, lamw, ymin, amp = 3e-3, xmax = 0, cmax = 0;
+    int i, k, nj, njr;
+    ws_geometry_init(&g, atan(0.2), 0.75, 0.46, 0.3);
+    pair(&g, &pg, 5e-4, 0.0);
+    viv(ws_orbit_solve(&g, WS_AMP_Y, amp, &oi), WS_OK, "ws_orbit_solve", "bicone");
+    /* 2.5 periods, a sample at every 1/120 of one: at each half period the turn */
+    for (i = 0; i < NS; i++) SE[i] = oi.wavelength * i / 120.0;
+    viv(ws_ysimulate(&pg, amp, 0.0, SE, NS, &o, SW, UW, DW, 4096, XO, CO, &lam, NULL, 0, &nj),
+        WS_OK, "ws_ysimulate", "single integration");
+    viv(ws_ysimulate(&pg, amp, 0.0, SE, NS, &slow, SW, UW, NULL, 0, XR, CR, &lamr, NULL, 0, &njr),
+        WS_OK, "ws_ysimulate", "slow path");
+    viv(ws_ywavelength(&pg, amp, &o, DW, 4096, &lamw, &ymin, NULL, 0, &nj), WS_OK,
+        "ws_ywavelength", "with the store");
+    viv(lam == lamw, 1, "ws_ysimulate", "lambda = ws_ywavelength's, bit for bit");
+    vvd(lam / oi.wavelength - 1.0, 0, 3e-9, "ws_ysimulate", "bicone lambda = quadrature");
+    vvd(lam / lamr - 1.0, 0, 1e-11, "ws_ysimulate", "lambda = slow path's");
+    for (i = 0; i < NS; i++) {
+        xmax = fmax(xmax, fabs(XO[2 * i] - XR[2 * i]));
+        xmax = fmax(xmax, fabs(XO[2 * i + 1] - XR[2 * i + 1]));
+        cmax = fmax(cmax, fabs(CO[i].roll - CR[i].roll));
+        for (k = 0; k < 2; k++) cmax = fmax(cmax, fabs(CO[i].p[k][1] - CR[i].p[k][1]));
+    }
+    vvd(xmax, 0, 1e-11, "ws_ysimulate", "(y, psi) = slow path's");
+    vvd(cmax, 0, 1e-11, "ws_ysimulate", "contacts = slow path's");
+    for (i = 60; i < NS; i += 120) {
+        vvd(XO[2 * i], -amp, 1e-8, "ws_ysimulate", "bicone: y = -y_max at the half period");
+        vvd(XO[2 * i + 1], 0.0, 1e-9, "ws_ysimulate", "bicone: psi = 0 at the half period");
+    }
+    for (i = 0; i < NS; i += 120)
+        vvd(XO[2 * i], amp, 1e-8, "ws_ysimulate", "bicone: y = y_max at each period");
+}
+
 int main(int argc, char **argv)
 {
     (void)argv;
@@ -165,6 +250,8 @@ int main(int argc, char **argv)
     t_bicone_contact();
     t_zero_yaw();
     t_bicone_wavelength();
+    t_track_is_solve();
+    t_ysimulate();
     printf("t_yaw: %d checks, %d failed\n", ncheck, nfail);
     return nfail != 0;
 }
