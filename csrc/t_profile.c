@@ -299,7 +299,7 @@ static void t_scan_minima(void)
     ops.knot = well_knot;
     ops.refine = well_refine;
     ops.ctx = &wl;
-    viv(ws_scan_minima(&w, 0, 3, 0, &ops, &m), WS_OK, "ws_scan_minima", "double well");
+    viv(ws_scan_minima(&w, 0, NP - 1, 3, 0, &ops, &m), WS_OK, "ws_scan_minima", "double well");
     all = wl.calls;
     vvd(m.Yb, u1 * wl.a, 1e-12, "ws_scan_minima", "lowest minimum");
     vvd(m.g, well_g(&wl, u1 * wl.a), 1e-15, "ws_scan_minima", "its gap");
@@ -310,7 +310,7 @@ static void t_scan_minima(void)
     /* every stride-th knot and the last one */
     viv(all, (NP - 1) / 3 + 1 + ((NP - 1) % 3 != 0), "ws_scan_minima", "knots visited");
     wl.calls = 0;
-    viv(ws_scan_minima(&w, 0, 3, 1, &ops, &m), WS_OK, "ws_scan_minima", "stop past the rail");
+    viv(ws_scan_minima(&w, 0, NP - 1, 3, 1, &ops, &m), WS_OK, "ws_scan_minima", "stop past the rail");
     vvd(m.Yb, u1 * wl.a, 1e-12, "ws_scan_minima", "lowest minimum, stopping early");
     /* x <= 0.05 are knots 0..514 (every 3rd: 0..513), then two off the rail */
     viv(wl.calls, 513 / 3 + 1 + 2, "ws_scan_minima", "stops two knots past the rail");
@@ -318,13 +318,13 @@ static void t_scan_minima(void)
     wl.B = 2e-4;
     wl.calls = 0;
     u1 = cubic_root(1e-3, 2e-4, -1.5, -0.5);
-    viv(ws_scan_minima(&w, 0, 3, 0, &ops, &m), WS_OK, "ws_scan_minima", "tilted well");
+    viv(ws_scan_minima(&w, 0, NP - 1, 3, 0, &ops, &m), WS_OK, "ws_scan_minima", "tilted well");
     vvd(m.Yb, u1 * wl.a, 1e-12, "ws_scan_minima", "lowest of a tilted well");
     vvd(fmod(fabs(m.Yb2 + 0.06) / (0.36 / (NP - 1)) + 0.5, 1.0), 0.5, 1e-9, "ws_scan_minima",
         "the far one stays at its knot");
     /* nowhere above the rail */
     wl.xoff = -1.0;
-    viv(ws_scan_minima(&w, 0, 3, 0, &ops, &m), WS_ENOCONTACT, "ws_scan_minima", "no contact");
+    viv(ws_scan_minima(&w, 0, NP - 1, 3, 0, &ops, &m), WS_ENOCONTACT, "ws_scan_minima", "no contact");
 }
 
 int main(int argc, char **argv)

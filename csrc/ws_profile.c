@@ -85,10 +85,10 @@ static int refine_min(side *S, double a, double b, double x0, double *xm, double
 #define SCAN_MARGIN 2e-5
 #define MAXCAND 64
 
-int ws_scan_minima(const ws_spline *w, int j0, int stride, int stop_past,
+int ws_scan_minima(const ws_spline *w, int j0, int j1, int stride, int stop_past,
                    const ws_scan_ops *ops, ws_minima *m)
 {
-    int n = w->n, j, jp1 = -1, jp2 = -1, nc = 0, c, found = 0;
+    int j, jp1 = -1, jp2 = -1, nc = 0, c, found = 0;
     double gp1 = HUGE_VAL, gp2 = HUGE_VAL, best = HUGE_VAL, ap1 = 0.0;
     int cj[MAXCAND], clo[MAXCAND], chi[MAXCAND];
     double cg[MAXCAND], ca[MAXCAND];
@@ -127,8 +127,8 @@ int ws_scan_minima(const ws_spline *w, int j0, int stride, int stop_past,
         gp1 = g; jp1 = jj; ap1 = a;
         if (jj < 0) break;
         if (stop_past && g == HUGE_VAL && found && jp2 >= 0 && gp2 == HUGE_VAL) break;
-        if (j == n - 1) j = -1;
-        else { j += stride; if (j > n - 1) j = n - 1; }
+        if (j >= j1) j = -1;
+        else { j += stride; if (j > j1) j = j1; }
     }
     if (!found || nc == 0) return WS_ENOCONTACT;
     for (c = 0; c < nc; c++) {
@@ -199,7 +199,7 @@ static int scan_side(side *S, int stride, ws_minima *m)
     ops.knot = knot_gap;
     ops.refine = knot_refine;
     ops.ctx = S;
-    return ws_scan_minima(w, j0, stride, 1, &ops, m);
+    return ws_scan_minima(w, j0, w->n - 1, stride, 1, &ops, m);
 }
 
 /* The branch followed by the roll iteration is lost: its local minimum

@@ -68,8 +68,10 @@ typedef struct {
 /*
  * ws_scan_minima - the lowest and next-lowest local minima of a wheel's gap
  * over the whole wheel.
- * Given:    w, the wheel's spline (its knots are visited); j0, the first knot
- *           visited; stride >= 1 (every stride-th knot, then the last);
+ * Given:    w, the wheel's spline (its knots are visited); j0 <= j1, the
+ *           first and the last knot visited (0 and n - 1: all of them; the
+ *           knots outside must not be above the rail); stride >= 1 (every
+ *           stride-th knot from j0, then j1);
  *           stop_past: 1 stops after two knots off the rail once the wheel
  *           has been above it (the wheel has left the rail for good: the
  *           rail's Y increases along the wheel), 0 visits every knot; ops
@@ -84,7 +86,7 @@ typedef struct {
  *           kept as it is and flagged (edge).  ops->knot is called in the
  *           order of the sweep, so it may carry state from knot to knot.
  */
-int ws_scan_minima(const ws_spline *w, int j0, int stride, int stop_past,
+int ws_scan_minima(const ws_spline *w, int j0, int j1, int stride, int stop_past,
                    const ws_scan_ops *ops, ws_minima *m);
 
 /* The contact of both wheels at lateral displacement y, zero yaw */

@@ -194,12 +194,44 @@ static int yrefine(void *ctx, int lo, int j, int hi, double *Yb, double *g, doub
 }
 
 /* The lowest and next-lowest minima of the envelope's gap over the whole
-   wheel, every knot visited from the first (no early stop); m->aux is delta
-   at the lowest. */
+   wheel; m->aux is delta at the lowest.  Only the knots whose circles can
+   reach over the rail's data are visited: a point of the circle at Yb lies
+   at Y = y + cos(theta) cos(psi) Yb + rho (cos(theta) sin(psi) sin(delta) +
+   sin(theta) cos(delta)), within rho (|sin psi| + |sin theta|) of
+   y + cos(theta) cos(psi) Yb, and rho < SCAN_RHO; the knots further out
+   than that on either side of the rail are off it, whatever delta.  (The
+   knots visited keep the stride grid from the first knot, so the scan
+   finds what a scan of every knot finds.) */
+#define SCAN_RHO 2.0
+
 static int scan_side(yside *S, int stride, ws_minima *m)
 {
+    const ws_spline *w = S->w, *r = S->r;
+    double c = S->ct * S->cp, reach = SCAN_RHO * (fabs(S->sp) + fabs(S->st));
+    int j0 = 0, j1 = w->n - 1, lo, hi;
     yscan Y;
     ws_scan_ops ops;
+    if (c > 0.0) {
+        /* the last knot surely left of the rail, the first surely right */
+        lo = 0; hi = w->n - 1;
+        if (S->y + c * w->x[0] + reach < r->x[0]) {
+            while (hi - lo > 1) {
+                int mid = (lo + hi) / 2;
+                if (S->y + c * w->x[mid] + reach < r->x[0]) lo = mid; else hi = mid;
+            }
+            j0 = lo - lo % stride;
+        }
+        lo = 0; hi = w->n - 1;
+        if (S->y + c * w->x[hi] - reach > r->x[r->n - 1]) {
+            while (hi - lo > 1) {
+                int mid = (lo + hi) / 2;
+                if (S->y + c * w->x[mid] - reach > r->x[r->n - 1]) hi = mid; else lo = mid;
+            }
+            /* the first grid knot at or past it */
+            j1 = hi + (stride - (hi - j0) % stride) % stride;
+            if (j1 > w->n - 1) j1 = w->n - 1;
+        }
+    }
     Y.S = S;
     Y.stride = stride;
     Y.first = 1;
@@ -207,7 +239,7 @@ static int scan_side(yside *S, int stride, ws_minima *m)
     ops.knot = yknot;
     ops.refine = yrefine;
     ops.ctx = &Y;
-    return ws_scan_minima(S->w, 0, stride, 0, &ops, m);
+    return ws_scan_minima(w, j0, j1, stride, 0, &ops, m);
 }
 
 #define BRANCH_LOST 1000
@@ -457,6 +489,35 @@ static int check_pose(double y, double psi)
     return WS_OK;
 }
 
+/* joint_track from the pose (y0, psi0) of the seed to (y, psi), by a
+   continuation through intermediate poses where one step is too far (the
+   contact points move faster than the step's guards admit): depth halvings
+   of the path at most. */
+static int joint_path(const ws_pgeom *pg, double y0, double psi0, double y, double psi,
+                      int depth, double *theta, double Yb[2], double dl[2], double G[2],
+                      int hint[4])
+{
+    double th = *theta, x[2] = {Yb[0], Yb[1]}, d[2] = {dl[0], dl[1]};
+    int h[4], st;
+    memcpy(h, hint, sizeof h);
+    st = joint_track(pg, y, psi, &th, x, d, G, h);
+    if (st == BRANCH_LOST && depth > 0) {
+        double ym = 0.5 * (y0 + y), pm = 0.5 * (psi0 + psi);
+        th = *theta;
+        x[0] = Yb[0]; x[1] = Yb[1];
+        d[0] = dl[0]; d[1] = dl[1];
+        memcpy(h, hint, sizeof h);
+        st = joint_path(pg, y0, psi0, ym, pm, depth - 1, &th, x, d, G, h);
+        if (!st) st = joint_path(pg, ym, pm, y, psi, depth - 1, &th, x, d, G, h);
+    }
+    if (st) return st;
+    *theta = th;
+    Yb[0] = x[0]; Yb[1] = x[1];
+    dl[0] = d[0]; dl[1] = d[1];
+    memcpy(hint, h, sizeof h);
+    return WS_OK;
+}
+
 /* ws_ycontact_track, or with nested the nested iterations alone */
 static int track(const ws_pgeom *pg, double y, double psi, const ws_ycontact *from,
                  ws_ycontact *c, int nested)
@@ -468,7 +529,8 @@ static int track(const ws_pgeom *pg, double y, double psi, const ws_ycontact *fr
     Yb[0] = from->wheel_axial[0]; Yb[1] = from->wheel_axial[1];
     dl[0] = from->delta[0]; dl[1] = from->delta[1];
     memcpy(hint, from->hint, sizeof hint);
-    st = nested ? BRANCH_LOST : joint_track(pg, y, psi, &th, Yb, dl, G, hint);
+    st = nested ? BRANCH_LOST
+                : joint_path(pg, from->y, from->psi, y, psi, 2, &th, Yb, dl, G, hint);
     if (st) {
         /* the nested iterations from the same seed */
         th = from->roll;
