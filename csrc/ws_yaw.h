@@ -77,6 +77,13 @@ int ws_ycontact_solve(const ws_pgeom *pg, double y, double psi, const ws_ycontac
  * Returned: c (gap2, wheel_axial2 are NaN)
  * Status:   0; WS_ECONVERGE where a branch ends (a fold of the gap) or the
  *           roll iteration fails; WS_EDOMAIN; WS_ENONFINITE
+ * Notes:    Newton's method on the five unknowns together (the roll and the
+ *           surface point (Yb, delta) of each wheel: the gap stationary on
+ *           both, equal on both), continued through intermediate poses
+ *           where from's pose is far; where that leaves its guards (see
+ *           ws_yaw.c: joint_track), the nested iterations of
+ *           ws_ycontact_solve from the same seed.  Both converge the same
+ *           equations to rounding: they agree to about 1e-15 m.
  */
 int ws_ycontact_track(const ws_pgeom *pg, double y, double psi, const ws_ycontact *from,
                       ws_ycontact *c);
