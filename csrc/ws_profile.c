@@ -260,19 +260,14 @@ static void side_setup(side *S, const ws_pgeom *pg, int k, double y, double thet
     S->st = sin(theta);
 }
 
-/* Solve G_L(theta) = G_R(theta) on the branches starting at Yb[0..1]. */
-static int roll_iterate(const ws_pgeom *pg, double y, double *theta, double Yb[2], double G[2])
+int ws_roll_solve(ws_roll_side_fn side, void *ctx, double bracket, double *theta)
 {
-    /* rolls beyond 50 mrad put a wheelset off its rails: the bracket */
-    double th = *theta, lo = -0.05, hi = 0.05, F, dF, dG[2];
+    double th = *theta, lo = -bracket, hi = bracket, F, dF, G[2], dG[2];
     int it, k, st;
-    side S[2];
-    S[0].hw = S[0].hr = S[1].hw = S[1].hr = 0;
     for (it = 0; it < 100; it++) {
         double thn;
         for (k = 0; k < 2; k++) {
-            side_setup(&S[k], pg, k, y, th);
-            st = track_side(&S[k], Yb[k], pg->scan, &Yb[k], &G[k], &dG[k]);
+            st = side(ctx, k, th, &G[k], &dG[k]);
             if (st) { *theta = th; return st; }
         }
         F = G[0] - G[1];
@@ -287,12 +282,41 @@ static int roll_iterate(const ws_pgeom *pg, double y, double *theta, double Yb[2
     if (it == 100) return WS_ECONVERGE;
     /* final evaluation at the converged roll */
     for (k = 0; k < 2; k++) {
-        side_setup(&S[k], pg, k, y, th);
-        st = track_side(&S[k], Yb[k], pg->scan, &Yb[k], &G[k], &dG[k]);
+        st = side(ctx, k, th, &G[k], &dG[k]);
         if (st) return st;
     }
     *theta = th;
     return WS_OK;
+}
+
+/* The zero-yaw roll iteration's wheels: the minimum followed from Yb[k] */
+typedef struct {
+    const ws_pgeom *pg;
+    double y, *Yb, *G;
+    side S[2];
+} rside;
+
+static int roll_side(void *ctx, int k, double theta, double *G, double *dG)
+{
+    rside *R = (rside *)ctx;
+    int st;
+    side_setup(&R->S[k], R->pg, k, R->y, theta);
+    st = track_side(&R->S[k], R->Yb[k], R->pg->scan, &R->Yb[k], &R->G[k], dG);
+    if (st == WS_OK) *G = R->G[k];
+    return st;
+}
+
+/* Solve G_L(theta) = G_R(theta) on the branches starting at Yb[0..1]. */
+static int roll_iterate(const ws_pgeom *pg, double y, double *theta, double Yb[2], double G[2])
+{
+    rside R;
+    R.pg = pg;
+    R.y = y;
+    R.Yb = Yb;
+    R.G = G;
+    R.S[0].hw = R.S[0].hr = R.S[1].hw = R.S[1].hr = 0;
+    /* rolls beyond 50 mrad put a wheelset off its rails: the bracket */
+    return ws_roll_solve(roll_side, &R, 0.05, theta);
 }
 
 static int fill_contact(const ws_pgeom *pg, double y, double th, const double Yb[2],

@@ -89,6 +89,27 @@ typedef struct {
 int ws_scan_minima(const ws_spline *w, int j0, int j1, int stride, int stop_past,
                    const ws_scan_ops *ops, ws_minima *m);
 
+/* One wheel's part of the roll iteration (ws_roll_solve): with the roll at
+   theta, the gap G of the minimum followed on wheel k (0 left, 1 right) and
+   its derivative dG = dG/dtheta.  Returns WS_OK or a status that ends the
+   iteration. */
+typedef int (*ws_roll_side_fn)(void *ctx, int k, double theta, double *G, double *dG);
+
+/*
+ * ws_roll_solve - the roll at which the minima followed on both wheels have
+ * equal gaps, G_0(theta) = G_1(theta) (the centre's height is then the one
+ * at which both touch).
+ * Given:    side, ctx; bracket > 0, the rolls admitted, (-bracket, bracket)
+ *           [rad]; *theta, the start [rad]
+ * Returned: *theta [rad] (also where side fails: the roll it failed at); the
+ *           last call of side for each wheel is at the returned roll
+ * Status:   0; WS_ECONVERGE after 100 iterations; side's status
+ * Notes:    safeguarded Newton on F = G_0 - G_1, which increases with the
+ *           roll (the left wheel rises); to |F| <= 2e-16 (the gaps are
+ *           about 0.5 m: a few ulps) or a step below 1e-16 rad.
+ */
+int ws_roll_solve(ws_roll_side_fn side, void *ctx, double bracket, double *theta);
+
 /* The contact of both wheels at lateral displacement y, zero yaw */
 typedef struct {
     double y;                  /* lateral displacement of the centre               [m]   */

@@ -306,41 +306,41 @@ static void side_setup(yside *S, const ws_pgeom *pg, int k, double y, double psi
     S->st = sin(theta);
 }
 
-/* Solve G_L(theta) = G_R(theta) on the branches starting at Yb[0..1]; as
-   in ws_profile.c, G_L - G_R increases with the roll. */
+/* The yawed roll iteration's wheels: the minimum followed from Yb[k] */
+typedef struct {
+    const ws_pgeom *pg;
+    double y, psi, *Yb, *dl, *G;
+    yside S[2];
+} rside;
+
+static int roll_side(void *ctx, int k, double theta, double *G, double *dG)
+{
+    rside *R = (rside *)ctx;
+    int st;
+    side_setup(&R->S[k], R->pg, k, R->y, R->psi, theta);
+    st = track_side(&R->S[k], R->Yb[k], &R->dl[k], R->pg->scan, &R->Yb[k], &R->G[k], dG);
+    if (st == WS_OK) *G = R->G[k];
+    return st;
+}
+
+/* Solve G_L(theta) = G_R(theta) on the branches starting at Yb[0..1] (by
+   ws_profile.c's iteration) */
 static int roll_iterate(const ws_pgeom *pg, double y, double psi, double *theta, double Yb[2],
                         double dl[2], double G[2], int hint[4])
 {
-    double th = *theta, lo = -0.5, hi = 0.5, F, dF, dG[2];
-    int it, k, st;
-    yside S[2];
-    memset(S, 0, sizeof S);
+    rside R;
+    int k, st;
+    memset(&R, 0, sizeof R);
+    R.pg = pg;
+    R.y = y;
+    R.psi = psi;
+    R.Yb = Yb;
+    R.dl = dl;
+    R.G = G;
     /* the spline intervals of the seed: nearby evaluations are O(1) */
-    for (k = 0; k < 2; k++) { S[k].hw = hint[k]; S[k].hr = hint[2 + k]; }
-    for (it = 0; it < 100; it++) {
-        double thn;
-        for (k = 0; k < 2; k++) {
-            side_setup(&S[k], pg, k, y, psi, th);
-            st = track_side(&S[k], Yb[k], &dl[k], pg->scan, &Yb[k], &G[k], &dG[k]);
-            if (st) { *theta = th; return st; }
-        }
-        F = G[0] - G[1];
-        dF = dG[0] - dG[1];
-        if (F < 0) lo = th; else hi = th;
-        if (fabs(F) <= 2e-16) break;
-        thn = (dF > 0) ? th - F / dF : 0.5 * (lo + hi);
-        if (!(thn > lo && thn < hi)) thn = 0.5 * (lo + hi);
-        if (fabs(thn - th) <= 1e-16 || hi - lo <= 1e-16) { th = thn; break; }
-        th = thn;
-    }
-    if (it == 100) return WS_ECONVERGE;
-    for (k = 0; k < 2; k++) {
-        side_setup(&S[k], pg, k, y, psi, th);
-        st = track_side(&S[k], Yb[k], &dl[k], pg->scan, &Yb[k], &G[k], &dG[k]);
-        if (st) return st;
-    }
-    for (k = 0; k < 2; k++) { hint[k] = S[k].hw; hint[2 + k] = S[k].hr; }
-    *theta = th;
+    for (k = 0; k < 2; k++) { R.S[k].hw = hint[k]; R.S[k].hr = hint[2 + k]; }
+    if ((st = ws_roll_solve(roll_side, &R, 0.5, theta))) return st;
+    for (k = 0; k < 2; k++) { hint[k] = R.S[k].hw; hint[2 + k] = R.S[k].hr; }
     return WS_OK;
 }
 
