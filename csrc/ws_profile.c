@@ -154,6 +154,41 @@ int ws_scan_minima(const ws_spline *w, int j0, int j1, int stride, int stop_past
     return WS_OK;
 }
 
+int ws_scan_verdict(ws_minima *m, double Yb, double G, int *edge_hit)
+{
+    /* gaps that differ by under GAP_TIE are a tie (two-point contact): a
+       switch for less would chase rounding in flat, fold-like gaps */
+    if (m->g < G - GAP_TIE && fabs(m->Yb - Yb) > WS_SAME_POINT) {
+        if (m->edge) {
+            /* the wheel is lowest over the end of a profile's data: the
+               contact lies beyond what the data describe (no smooth minimum
+               to iterate on); report the followed one, flagged */
+            *edge_hit = 1;
+            m->g2 = m->g;
+            m->Yb2 = m->Yb;
+            m->g = G;
+            m->Yb = Yb;
+            return 0;
+        }
+        return 1;
+    }
+    if (fabs(m->Yb - Yb) <= WS_SAME_POINT) {
+        /* the scan refined the same minimum: keep the followed value */
+        m->Yb = Yb;
+        m->g = G;
+    } else {
+        /* the scan's lowest is another point no lower than the followed
+           one: the followed one is the contact, that one the second point */
+        if (!(m->g2 < m->g) || fabs(m->Yb2 - Yb) <= WS_SAME_POINT) {
+            m->g2 = m->g;
+            m->Yb2 = m->Yb;
+        }
+        m->g = G;
+        m->Yb = Yb;
+    }
+    return 0;
+}
+
 /* The zero-yaw gap for ws_scan_minima: at the knot itself the radius is a
    stored value, and the rail is evaluated along a monotone sweep */
 static int knot_gap(void *ctx, int j, double *g, double *aux)
@@ -454,37 +489,9 @@ static int solve_from(const ws_pgeom *pg, double y, double th, const ws_pcontact
             side_setup(&S[k], pg, k, y, th);
             st = scan_side(&S[k], pg->stride[k], &m[k]);
             if (st) break;
-            /* gaps that differ by under GAP_TIE are a tie (two-point contact):
-               a switch for less would chase rounding in flat, fold-like gaps */
-            if (m[k].g < G[k] - GAP_TIE && fabs(m[k].Yb - Yb[k]) > 1e-9) {
-                if (m[k].edge) {
-                    /* the wheel is lowest over the end of a profile's data:
-                       the contact lies beyond what the data describe (no
-                       smooth minimum to iterate on); report the tracked one,
-                       flagged */
-                    edge_hit[k] = 1;
-                    m[k].g2 = m[k].g;
-                    m[k].Yb2 = m[k].Yb;
-                    m[k].g = G[k];
-                    m[k].Yb = Yb[k];
-                    continue;
-                }
+            if (ws_scan_verdict(&m[k], Yb[k], G[k], &edge_hit[k])) {
                 Yb[k] = m[k].Yb;
                 same = 0;
-            } else if (fabs(m[k].Yb - Yb[k]) <= 1e-9) {
-                /* the scan refined the same minimum: keep the tracked value */
-                m[k].Yb = Yb[k];
-                m[k].g = G[k];
-            } else {
-                /* the scan's lowest is another point no lower than the
-                   tracked one: the tracked one is the contact, that one the
-                   second point */
-                if (!(m[k].g2 < m[k].g) || fabs(m[k].Yb2 - Yb[k]) <= 1e-9) {
-                    m[k].g2 = m[k].g;
-                    m[k].Yb2 = m[k].Yb;
-                }
-                m[k].g = G[k];
-                m[k].Yb = Yb[k];
             }
         }
         if (st || same) break;

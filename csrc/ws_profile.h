@@ -89,6 +89,19 @@ typedef struct {
 int ws_scan_minima(const ws_spline *w, int j0, int j1, int stride, int stop_past,
                    const ws_scan_ops *ops, ws_minima *m);
 
+/*
+ * ws_scan_verdict - the minimum followed on a wheel, at Yb with gap G,
+ * against a global scan of that wheel at the same pose (m).
+ * Returned: 1: the scan's lowest (m->Yb, m->aux) is lower by more than
+ *           1e-12 m elsewhere: the contact is there (m unchanged); 0: the
+ *           followed minimum is the contact, and m says so (m->Yb = Yb,
+ *           m->g = G, m->Yb2 and m->g2 the next-lowest other point); also
+ *           0, with *edge_hit = 1, where the scan's lowest lies at the end
+ *           of the data (no smooth minimum there: the followed one stays,
+ *           the scan's becomes the second point)
+ */
+int ws_scan_verdict(ws_minima *m, double Yb, double G, int *edge_hit);
+
 /* One wheel's part of the roll iteration (ws_roll_solve): with the roll at
    theta, the gap G of the minimum followed on wheel k (0 left, 1 right) and
    its derivative dG = dG/dtheta.  Returns WS_OK or a status that ends the

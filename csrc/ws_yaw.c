@@ -588,28 +588,10 @@ int ws_ycontact_solve(const ws_pgeom *pg, double y, double psi, const ws_ycontac
         for (k = 0; k < 2; k++) {
             side_setup(&S[k], pg, k, y, psi, th);
             if ((st = scan_side(&S[k], pg->stride[k], &m[k]))) return st;
-            if (m[k].g < G[k] - 1e-12 && fabs(m[k].Yb - Yb[k]) > SAME_POINT) {
-                if (m[k].edge) {
-                    edge_hit[k] = 1;
-                    m[k].g2 = m[k].g;
-                    m[k].Yb2 = m[k].Yb;
-                    m[k].g = G[k];
-                    m[k].Yb = Yb[k];
-                    continue;
-                }
+            if (ws_scan_verdict(&m[k], Yb[k], G[k], &edge_hit[k])) {
                 Yb[k] = m[k].Yb;
                 dl[k] = m[k].aux;
                 same = 0;
-            } else if (fabs(m[k].Yb - Yb[k]) <= SAME_POINT) {
-                m[k].Yb = Yb[k];
-                m[k].g = G[k];
-            } else {
-                if (!(m[k].g2 < m[k].g) || fabs(m[k].Yb2 - Yb[k]) <= SAME_POINT) {
-                    m[k].g2 = m[k].g;
-                    m[k].Yb2 = m[k].Yb;
-                }
-                m[k].g = G[k];
-                m[k].Yb = Yb[k];
             }
         }
         if (same) break;
