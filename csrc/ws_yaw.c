@@ -128,8 +128,6 @@ static int refine_min(yside *S, double a, double b, double x0, double *dl, doubl
     return WS_OK;
 }
 
-#define SAME_POINT WS_SAME_POINT
-
 /* The envelope's gap for ws_scan_minima (the scan of ws_profile.c, with the
    circle angle delta as the value kept with each candidate) */
 typedef struct {
@@ -198,20 +196,21 @@ static int yrefine(void *ctx, int lo, int j, int hi, double *Yb, double *g, doub
    reach over the rail's data are visited: a point of the circle at Yb lies
    at Y = y + cos(theta) cos(psi) Yb + rho (cos(theta) sin(psi) sin(delta) +
    sin(theta) cos(delta)), within rho (|sin psi| + |sin theta|) of
-   y + cos(theta) cos(psi) Yb, and rho < SCAN_RHO; the knots further out
-   than that on either side of the rail are off it, whatever delta.  (The
-   knots visited keep the stride grid from the first knot, so the scan
-   finds what a scan of every knot finds.) */
-#define SCAN_RHO 2.0
-
+   y + cos(theta) cos(psi) Yb, with rho at most the largest knot value (the
+   scan evaluates the knots); the knots further out than that on either
+   side of the rail are off it, whatever delta.  (The knots visited keep
+   the stride grid from the first knot, so the scan finds what a scan of
+   every knot finds.) */
 static int scan_side(yside *S, int stride, ws_minima *m)
 {
     const ws_spline *w = S->w, *r = S->r;
-    double c = S->ct * S->cp, reach = SCAN_RHO * (fabs(S->sp) + fabs(S->st));
+    double c = S->ct * S->cp, rmax = 0.0, reach;
     int j0 = 0, j1 = w->n - 1, lo, hi;
     yscan Y;
     ws_scan_ops ops;
-    if (c > 0.0) {
+    for (lo = 0; lo < w->n; lo++) if (fabs(w->f[lo]) > rmax) rmax = fabs(w->f[lo]);
+    reach = rmax * (fabs(S->sp) + fabs(S->st));
+    if (c > 0.0 && isfinite(reach)) {
         /* the last knot surely left of the rail, the first surely right */
         lo = 0; hi = w->n - 1;
         if (S->y + c * w->x[0] + reach < r->x[0]) {
@@ -618,7 +617,7 @@ static int scan_other(const ws_pgeom *pg, const ws_ycontact *c, double dg[2], do
         side_setup(&S, pg, k, c->y, c->psi, c->roll);
         if ((st = scan_side(&S, pg->stride[k], &m))) return st;
         gc = -c->zc;     /* the contact's own gap with the centre at height 0 */
-        if (fabs(m.Yb - c->wheel_axial[k]) > SAME_POINT) {
+        if (fabs(m.Yb - c->wheel_axial[k]) > WS_SAME_POINT) {
             dg[k] = m.g - gc;
             Yb2[k] = m.Yb;
             dl2[k] = m.aux;
