@@ -135,6 +135,7 @@ typedef struct {
     int stride;
     int first;      /* no knot visited yet                      */
     double dl;      /* delta at the last knot above the rail    */
+    const double *known;    /* a minimum known already (Yb, g, delta) or NULL */
 } yscan;
 
 static int yknot(void *ctx, int j, double *g, double *aux)
@@ -178,11 +179,21 @@ static int yknot(void *ctx, int j, double *g, double *aux)
 
 static int yrefine(void *ctx, int lo, int j, int hi, double *Yb, double *g, double *aux)
 {
+    const double *kn = ((yscan *)ctx)->known;
     yside *S = ((yscan *)ctx)->S;
     const ws_spline *w = S->w;
     double dlo, dhi, gg, d1 = *aux, d2 = *aux, d0 = *aux;
     int st;
     (void)j;
+    if (kn && kn[0] > w->x[lo] && kn[0] < w->x[hi]) {
+        /* the contact followed to this very pose and roll lies in the
+           bracket: it is this minimum, converged already (the refinement
+           would find it again, to rounding) */
+        *Yb = kn[0];
+        *g = kn[1];
+        *aux = kn[2];
+        return WS_OK;
+    }
     if (env_at(S, w->x[lo], &d1, &gg, &dlo, NULL, NULL) != WS_OK ||
         env_at(S, w->x[hi], &d2, &gg, &dhi, NULL, NULL) != WS_OK || !(dlo < 0 && dhi > 0))
         return WS_ECONVERGE;
@@ -200,8 +211,9 @@ static int yrefine(void *ctx, int lo, int j, int hi, double *Yb, double *g, doub
    scan evaluates the knots); the knots further out than that on either
    side of the rail are off it, whatever delta.  (The knots visited keep
    the stride grid from the first knot, so the scan finds what a scan of
-   every knot finds.) */
-static int scan_side(yside *S, int stride, ws_minima *m)
+   every knot finds.)  known, if not NULL: (Yb, g, delta) of a minimum
+   followed to this pose and roll, which the scan then takes as it is. */
+static int scan_side(yside *S, int stride, const double *known, ws_minima *m)
 {
     const ws_spline *w = S->w, *r = S->r;
     double c = S->ct * S->cp, rmax = 0.0, reach;
@@ -235,6 +247,7 @@ static int scan_side(yside *S, int stride, ws_minima *m)
     Y.stride = stride;
     Y.first = 1;
     Y.dl = 0.0;
+    Y.known = known;
     ops.knot = yknot;
     ops.refine = yrefine;
     ops.ctx = &Y;
@@ -564,7 +577,7 @@ int ws_ycontact_solve(const ws_pgeom *pg, double y, double psi, const ws_ycontac
     } else {
         for (k = 0; k < 2; k++) {
             side_setup(&S[k], pg, k, y, psi, th);
-            if ((st = scan_side(&S[k], pg->stride[k], &m[k]))) return st;
+            if ((st = scan_side(&S[k], pg->stride[k], NULL, &m[k]))) return st;
             Yb[k] = m[k].Yb;
             dl[k] = m[k].aux;
         }
@@ -577,7 +590,7 @@ int ws_ycontact_solve(const ws_pgeom *pg, double y, double psi, const ws_ycontac
         if (st == BRANCH_LOST || st == WS_ECONVERGE) {
             for (k = 0; k < 2; k++) {
                 side_setup(&S[k], pg, k, y, psi, th);
-                if ((st = scan_side(&S[k], pg->stride[k], &m[k]))) return st;
+                if ((st = scan_side(&S[k], pg->stride[k], NULL, &m[k]))) return st;
                 Yb[k] = m[k].Yb;
                 dl[k] = m[k].aux;
             }
@@ -585,8 +598,10 @@ int ws_ycontact_solve(const ws_pgeom *pg, double y, double psi, const ws_ycontac
         }
         if (st) return st;
         for (k = 0; k < 2; k++) {
+            double kn[3];
+            kn[0] = Yb[k]; kn[1] = G[k]; kn[2] = dl[k];
             side_setup(&S[k], pg, k, y, psi, th);
-            if ((st = scan_side(&S[k], pg->stride[k], &m[k]))) return st;
+            if ((st = scan_side(&S[k], pg->stride[k], kn, &m[k]))) return st;
             if (ws_scan_verdict(&m[k], Yb[k], G[k], &edge_hit[k])) {
                 Yb[k] = m[k].Yb;
                 dl[k] = m[k].aux;
@@ -612,11 +627,11 @@ static int scan_other(const ws_pgeom *pg, const ws_ycontact *c, double dg[2], do
     for (k = 0; k < 2; k++) {
         yside S;
         ws_minima m;
-        double gc;
+        double gc = -c->zc, kn[3];   /* the contact's own gap, centre at height 0 */
+        kn[0] = c->wheel_axial[k]; kn[1] = gc; kn[2] = c->delta[k];
         memset(&S, 0, sizeof S);
         side_setup(&S, pg, k, c->y, c->psi, c->roll);
-        if ((st = scan_side(&S, pg->stride[k], &m))) return st;
-        gc = -c->zc;     /* the contact's own gap with the centre at height 0 */
+        if ((st = scan_side(&S, pg->stride[k], kn, &m))) return st;
         if (fabs(m.Yb - c->wheel_axial[k]) > WS_SAME_POINT) {
             dg[k] = m.g - gc;
             Yb2[k] = m.Yb;
