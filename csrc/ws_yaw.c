@@ -736,7 +736,11 @@ static int ym_rhs(double s, const double *x, double *f, void *ctx)
 }
 
 /* events 0, 1: the other minimum of wheel 0, 1 reaches the contact's gap
-   (the jump); event 2: psi = 0 */
+   (the jump); event 2: a contact angle reaches 45 degrees (the flange,
+   where the single-point model ends); event 3: psi = 0 */
+#define YM_EV_FLANGE 2
+#define YM_EV_PSI 3
+#define YM_FLANGE (0.25 * 3.14159265358979323846)
 static int ym_events(double s, const double *x, double *g, void *ctx)
 {
     ymctx *m = (ymctx *)ctx;
@@ -763,7 +767,8 @@ static int ym_events(double s, const double *x, double *g, void *ctx)
         }
     }
     for (k = 0; k < 2; k++) g[k] = dg[k] < 1.0 ? dg[k] : 1.0;
-    g[2] = x[1];
+    g[YM_EV_FLANGE] = YM_FLANGE - fmax(c.contact_angle[0], c.contact_angle[1]);
+    g[YM_EV_PSI] = x[1];
     return WS_OK;
 }
 
@@ -777,12 +782,14 @@ static void ym_problem(ws_ode_problem *p, ymctx *m, const ws_ymotion_opts *o, in
     p->atol[0] = p->atol[1] = o->atol;
     p->max_step = 5.0;
     p->max_steps = o->max_steps;
-    p->nevents = with_psi ? 3 : 2;
+    p->nevents = with_psi ? 4 : 3;
     p->events = ym_events;
     p->direction[0] = p->direction[1] = -1;
     p->terminal[0] = p->terminal[1] = 1;
-    p->direction[2] = 0;
-    p->terminal[2] = 1;
+    p->direction[YM_EV_FLANGE] = -1;
+    p->terminal[YM_EV_FLANGE] = 1;
+    p->direction[YM_EV_PSI] = 0;
+    p->terminal[YM_EV_PSI] = 1;
     p->shrink_on_rhs_error = 1;
 }
 
@@ -893,6 +900,8 @@ static int ym_run(const ws_pgeom *pg, const ws_ycontact *c0, const ws_ymotion_op
     for (;;) {
         long before = done;
         seg = m.cur;
+        /* a piece that starts on a flange (the start, or a jump onto it) */
+        if (seg.flange[0] || seg.flange[1]) return WS_EDOMAIN;
         memset(&out, 0, sizeof out);
         out.t_ev = tev; out.y_ev = yev; out.which_ev = wev; out.cap_ev = 4;
         if (n > done) {
@@ -925,7 +934,8 @@ static int ym_run(const ws_pgeom *pg, const ws_ycontact *c0, const ws_ymotion_op
         if (st != WS_WTERMINAL) return st;
         s = out.t_final;
         x[0] = out.y_final[0]; x[1] = out.y_final[1];
-        if (wev[out.n_ev - 1] == 2) break;
+        if (wev[out.n_ev - 1] == YM_EV_PSI) break;
+        if (wev[out.n_ev - 1] == YM_EV_FLANGE) return WS_EDOMAIN;
         if (*njumps >= o->max_jumps) return WS_EMAXSTEPS;
         if ((st = ym_switch(&m, x, s, wev[out.n_ev - 1], jumps, cap_jumps, njumps))) return st;
         if (s >= s_end) break;

@@ -140,9 +140,10 @@ typedef struct {
  * Returned: lambda [m]; y_min, the lateral position at the next psi = 0 [m];
  *           *njumps (all of them, also beyond cap_jumps), jumps[] on the
  *           half orbit from y_max to y_min
- * Status:   0; WS_ENOORBIT if psi does not return to zero within 20 m
- *           of track per metre of ... (a bound of 100 m); integrator and contact
- *           statuses (WS_EMAXSTEPS for too many jumps)
+ * Status:   0; WS_ENOORBIT if psi does not return to zero within 100 m of
+ *           track; WS_EDOMAIN where a contact reaches the flange (contact
+ *           angle 45 degrees: the single-point kinematic model ends there);
+ *           integrator and contact statuses (WS_EMAXSTEPS for too many jumps)
  * Notes:    the motion is reversible: (y, psi, s) -> (y, -psi, -s) maps
  *           motions onto motions (the rails are prismatic, the wheels
  *           axisymmetric), so an orbit through psi = 0 at y_max is closed
@@ -177,7 +178,8 @@ typedef struct {
  *           its branch); lambda, the wavelength of the orbit [m]; jumps,
  *           *njumps: every jump in [s_eval[0], s_eval[n-1]], in order
  * Status:   0; WS_EPARAM; WS_ENOORBIT (psi does not reach 0 within 100 m:
- *           not an oscillation); WS_EMAXSTEPS (more than WS_YHALF_JUMPS or
+ *           not an oscillation); WS_EDOMAIN (a contact reaches the flange,
+ *           as ws_ywavelength); WS_EMAXSTEPS (more than WS_YHALF_JUMPS or
  *           max_jumps jumps); integrator and contact statuses
  * Notes:    every motion that crosses psi = 0 is closed (reversibility, see
  *           ws_ywavelength): the motion is integrated forward to the first
