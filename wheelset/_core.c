@@ -622,16 +622,18 @@ done:
 
 /*
  * simulate_many(params, y0s (m, 3), t0, t1, v, x0, pseudo, rtol[4], atol[4], max_step,
- *               max_steps, margin, t_eval (k,), method, first, step, y_out (m, k, n),
- *               yz_out (m, 2, k), info (m, 7), cancel (1,) int64) -> None
+ *               max_steps, margin, t_eval (k,), method, first, step, planes (n + 2, m, k),
+ *               info (m, 7), cancel (1,) int64) -> None
  * The rows first, first + step, ... of a batch of trajectories from the
  * starts y0s, all sampled at t_eval, run one after the other by
  * ws_traj_simulate without the GIL (the same path as simulate, so each row
  * equals the single run bit for bit).  Several threads may call this on
  * disjoint rows of the same arrays.  info[i] = (samples filled, status,
  * nfev, period or 0, 1 if periodic, index of the last event or -1, samples
- * inside the model); yz_out the centre's y, z at the samples inside (NaN
- * beyond), computed on the row's thread like the samples themselves.  The thread that holds the main
+ * inside the model); planes[c, i] the state component c (psi, theta, phi
+ * and, in pseudo-time, t) at the samples inside the model, planes[n, i] and
+ * planes[n + 1, i] the centre's y and z there, NaN beyond: each row is laid
+ * out on its own thread, so the caller gets its arrays without a copy.  The thread that holds the main
  * interpreter's signal handling sets cancel[0] on an interrupt; every
  * thread stops at its next tick once cancel[0] is set.
  */
@@ -663,23 +665,23 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     long max_steps;
     Py_ssize_t first, step, m, k, i;
     int pseudo, method, n;
-    PyObject *y0_obj, *te_obj, *yo_obj, *yz_obj, *info_obj, *cancel_obj;
-    PyArrayObject *y0s = NULL, *te = NULL, *yo = NULL, *yz = NULL, *info = NULL, *cancel = NULL;
+    PyObject *y0_obj, *te_obj, *pl_obj, *info_obj, *cancel_obj;
+    PyArrayObject *y0s = NULL, *te = NULL, *pl = NULL, *info = NULL, *cancel = NULL;
     PyObject *res = NULL;
     ws_traj tr;
     ws_ode_output out;
-    double *dbuf = NULL, *tev = NULL, *yev = NULL;
+    double *dbuf = NULL, *tev = NULL, *yev = NULL, *rowbuf = NULL;
     int *wev = NULL;
     long dcap = 64, ecap = 64;
     many_ctx mc;
     (void)self;
     memset(&tr, 0, sizeof tr);
     memset(&out, 0, sizeof out);
-    if (!PyArg_ParseTuple(args, "(dddd)Oddddp(dddd)(dddd)dldOinnOOOO", &alpha, &d0, &R0, &r,
+    if (!PyArg_ParseTuple(args, "(dddd)Oddddp(dddd)(dddd)dldOinnOOO", &alpha, &d0, &R0, &r,
                           &y0_obj, &t0, &t1, &v, &x0, &pseudo, &rtol[0], &rtol[1], &rtol[2],
                           &rtol[3], &atol[0], &atol[1], &atol[2], &atol[3], &max_step,
-                          &max_steps, &margin, &te_obj, &method, &first, &step, &yo_obj,
-                          &yz_obj, &info_obj, &cancel_obj))
+                          &max_steps, &margin, &te_obj, &method, &first, &step, &pl_obj,
+                          &info_obj, &cancel_obj))
         return NULL;
     if (ws_geometry_init(&tr.g, alpha, d0, R0, r) != WS_OK) {
         PyErr_SetString(PyExc_ValueError, "geometry out of range");
@@ -690,24 +692,20 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     y0s = (PyArrayObject *)PyArray_FROMANY(y0_obj, NPY_DOUBLE, 2, 2, NPY_ARRAY_IN_ARRAY);
     te = (PyArrayObject *)PyArray_FROMANY(te_obj, NPY_DOUBLE, 1, 1, NPY_ARRAY_IN_ARRAY);
     if (y0s == NULL || te == NULL) goto done;
-    if (!PyArray_Check(yo_obj) || !PyArray_Check(yz_obj) || !PyArray_Check(info_obj)
-        || !PyArray_Check(cancel_obj)) {
-        PyErr_SetString(PyExc_TypeError, "y_out, yz_out, info and cancel must be arrays");
+    if (!PyArray_Check(pl_obj) || !PyArray_Check(info_obj) || !PyArray_Check(cancel_obj)) {
+        PyErr_SetString(PyExc_TypeError, "planes, info and cancel must be arrays");
         goto done;
     }
-    yo = (PyArrayObject *)yo_obj; yz = (PyArrayObject *)yz_obj; info = (PyArrayObject *)info_obj;
+    pl = (PyArrayObject *)pl_obj; info = (PyArrayObject *)info_obj;
     cancel = (PyArrayObject *)cancel_obj;
     m = PyArray_DIM(y0s, 0);
     k = PyArray_DIM(te, 0);
-    if (PyArray_DIM(y0s, 1) != 3 || PyArray_TYPE(yo) != NPY_DOUBLE || PyArray_NDIM(yo) != 3
-        || !PyArray_IS_C_CONTIGUOUS(yo) || PyArray_DIM(yo, 0) != m || PyArray_DIM(yo, 1) != k
-        || PyArray_DIM(yo, 2) != n || PyArray_TYPE(yz) != NPY_DOUBLE || PyArray_NDIM(yz) != 3
-        || !PyArray_IS_C_CONTIGUOUS(yz) || PyArray_DIM(yz, 0) != m || PyArray_DIM(yz, 1) != 2
-        || PyArray_DIM(yz, 2) != k || PyArray_TYPE(info) != NPY_DOUBLE || PyArray_NDIM(info) != 2
+    if (PyArray_DIM(y0s, 1) != 3 || PyArray_TYPE(pl) != NPY_DOUBLE || PyArray_NDIM(pl) != 3
+        || !PyArray_IS_C_CONTIGUOUS(pl) || PyArray_DIM(pl, 0) != n + 2 || PyArray_DIM(pl, 1) != m
+        || PyArray_DIM(pl, 2) != k || PyArray_TYPE(info) != NPY_DOUBLE || PyArray_NDIM(info) != 2
         || !PyArray_IS_C_CONTIGUOUS(info) || PyArray_DIM(info, 0) != m || PyArray_DIM(info, 1) != 7
         || PyArray_TYPE(cancel) != NPY_INT64 || PyArray_SIZE(cancel) < 1
-        || !PyArray_ISWRITEABLE(yo) || !PyArray_ISWRITEABLE(yz) || !PyArray_ISWRITEABLE(info)
-        || first < 0 || step < 1) {
+        || !PyArray_ISWRITEABLE(pl) || !PyArray_ISWRITEABLE(info) || first < 0 || step < 1) {
         PyErr_SetString(PyExc_ValueError, "simulate_many: arrays of the wrong shape or type");
         goto done;
     }
@@ -716,14 +714,15 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     tev = PyMem_RawMalloc(64 * sizeof(double));
     yev = PyMem_RawMalloc(64 * (size_t)n * sizeof(double));
     wev = (int *)PyMem_RawMalloc(64 * sizeof(double));
-    if (!dbuf || !tev || !yev || !wev) { PyErr_NoMemory(); goto done; }
+    rowbuf = PyMem_RawMalloc(((size_t)k * n + 1) * sizeof(double));
+    if (!dbuf || !tev || !yev || !wev || !rowbuf) { PyErr_NoMemory(); goto done; }
     mc.n = n;
     mc.cancel = (volatile npy_int64 *)PyArray_DATA(cancel);
     mc.interrupted = 0;
     {
         const double *Y0 = (const double *)PyArray_DATA(y0s), *T = (const double *)PyArray_DATA(te);
-        double *YO = (double *)PyArray_DATA(yo), *INF = (double *)PyArray_DATA(info);
-        double *YZ = (double *)PyArray_DATA(yz);
+        double *PL = (double *)PyArray_DATA(pl), *INF = (double *)PyArray_DATA(info);
+        const size_t plane = (size_t)m * k;
         mc.save = PyEval_SaveThread();
         for (i = first; i < m && !*mc.cancel; i += step) {
             double y0[4], per = 0.0, shift[WS_ODE_NMAX];
@@ -734,7 +733,7 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
             out.cap_dense = dcap;
             out.t_ev = tev; out.y_ev = yev; out.which_ev = wev; out.cap_ev = ecap;
             out.hook = many_hook; out.hook_ctx = &mc;
-            out.t_eval = T; out.n_eval = (long)k; out.y_eval = YO + i * k * n;
+            out.t_eval = T; out.n_eval = (long)k; out.y_eval = rowbuf;
             y0[0] = Y0[3 * i]; y0[1] = Y0[3 * i + 1]; y0[2] = Y0[3 * i + 2]; y0[3] = 0.0;
             ws_traj_simulate(&tr, method, rtol, atol, max_step, max_steps, t0, y0, t1, &out,
                              &used, &per, shift);
@@ -747,12 +746,16 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
             INF[7 * i + 4] = used == WS_METHOD_PERIODIC;
             INF[7 * i + 5] = out.n_ev > 0 ? (double)out.which_ev[out.n_ev - 1] : -1.0;
             {
-                /* row i of yz_out: y at [i, 0, :], z at [i, 1, :] */
-                double *row = YZ + i * k * 2, *py = row, *pz = row + k;
-                long j, m_in = samples_inside(&tr.g, pseudo, n, YO + i * k * n,
-                                              out.n_eval_done, py, pz);
+                double *py = PL + n * plane + i * k, *pz = PL + (n + 1) * plane + i * k;
+                long j, m_in = samples_inside(&tr.g, pseudo, n, rowbuf, out.n_eval_done, py, pz);
+                int c;
                 INF[7 * i + 6] = (double)m_in;
                 for (j = out.n_eval_done; j < k; j++) py[j] = pz[j] = NAN;
+                for (c = 0; c < n; c++) {
+                    double *dst = PL + c * plane + i * k;
+                    for (j = 0; j < m_in; j++) dst[j] = rowbuf[j * n + c];
+                    for (; j < k; j++) dst[j] = NAN;
+                }
             }
         }
         PyEval_RestoreThread(mc.save);
@@ -762,6 +765,7 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     if (!mc.interrupted) res = Py_NewRef(Py_None);
 done:
     PyMem_RawFree(dbuf); PyMem_RawFree(tev); PyMem_RawFree(yev); PyMem_RawFree(wev);
+    PyMem_RawFree(rowbuf);
     Py_XDECREF(y0s); Py_XDECREF(te);
     return res;
 }

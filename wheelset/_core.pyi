@@ -37,8 +37,7 @@ def simulate_many(params: tuple[float, float, float, float], y0s: np.ndarray, t0
                   t1: float, v: float, x0: float, pseudo: bool,
                   rtol: tuple[float, float, float, float], atol: tuple[float, float, float, float],
                   max_step: float, max_steps: int, margin: float, t_eval: np.ndarray,
-                  method: int, first: int, step: int, y_out: np.ndarray, yz_out: np.ndarray,
-                  info: np.ndarray,
+                  method: int, first: int, step: int, planes: np.ndarray, info: np.ndarray,
                   cancel: np.ndarray, /) -> None: ...
 def dense_eval(dense: np.ndarray, n: int, t0: float, dir: float, T: float,
                shift: tuple[float, float, float, float], t: np.ndarray,

@@ -604,47 +604,46 @@ class Dynamics:
             raise ValueError(f"workers must be a positive integer, got {workers!r}")
         workers = int(min(workers, max(m, 1)))
         y0s = np.ascontiguousarray(np.stack([psi0, theta0, np.full(m, phi0)], axis=1))
-        Y = np.full((m, k, n), np.nan)
-        YZ = np.empty((m, 2, k))
+        # the state components, y and z as (m, k) planes, laid out by the core
+        planes = np.empty((n + 2, m, k))
         info = np.zeros((m, 7))
         cancel = np.zeros(1, dtype=np.int64)
         args = (self._p, y0s, t0, t1, v, x0, pseudo, tuple(rtol), tuple(atol), max_step,
                 int(max_steps), margin, t_eval, method)
         if workers == 1:
-            _core.simulate_many(*args, 0, 1, Y, YZ, info, cancel)
+            _core.simulate_many(*args, 0, 1, planes, info, cancel)
         else:
             # the calling thread takes a share too: it is the one that sees
             # Ctrl-C, and tells the others through cancel
             with ThreadPoolExecutor(max_workers=workers - 1) as ex:
-                futs = [ex.submit(_core.simulate_many, *args, w, workers, Y, YZ, info, cancel)
+                futs = [ex.submit(_core.simulate_many, *args, w, workers, planes, info, cancel)
                         for w in range(1, workers)]
                 try:
-                    _core.simulate_many(*args, 0, workers, Y, YZ, info, cancel)
+                    _core.simulate_many(*args, 0, workers, planes, info, cancel)
                 finally:
                     for f in futs:
                         f.result()
         done = info[:, 0].astype(np.intp)
         status = info[:, 1].astype(int)
-        messages = []
-        for i in range(m):
-            msg, status[i] = _end_of_run(int(status[i]), int(info[i, 5]), 0)
-            messages.append(msg)
+        ok_message = _end_of_run(0, -1, 0)[0]
+        messages = [ok_message] * m
+        for i in np.flatnonzero(status):
+            messages[i], status[i] = _end_of_run(int(status[i]), int(info[i, 5]), 0)
         # the domain events watch the step ends; a sample between them that
-        # left the model ends its row there (the core found it, per row)
+        # left the model ends its row there (the core found it and wrote NaN
+        # from there on)
         inside = info[:, 6].astype(np.intp)
         for i in np.flatnonzero(inside < done):
-            Y[i, inside[i]:] = np.nan
             done[i], status[i] = inside[i], _core.WS_EDOMAIN
             messages[i] = _SAMPLE_OUTSIDE
-        psi, theta, phi = Y[:, :, 0], Y[:, :, 1], Y[:, :, 2]
-        t = Y[:, :, 3] if pseudo else np.where(np.arange(k) < done[:, None], t_eval, np.nan)
-        y, z = np.ascontiguousarray(YZ[:, 0]), np.ascontiguousarray(YZ[:, 1])
+        psi, theta, phi = planes[0], planes[1], planes[2]
+        y, z = planes[n], planes[n + 1]
+        filled = np.arange(k) < done[:, None]
+        t = planes[3] if pseudo else np.where(filled, t_eval, np.nan)
         rs = lambda a: a.reshape(shape + a.shape[1:])
-        return Trajectory(t=rs(np.ascontiguousarray(t)), psi=rs(np.ascontiguousarray(psi)),
-                          theta=rs(np.ascontiguousarray(theta)), phi=rs(np.ascontiguousarray(phi)),
+        return Trajectory(t=rs(t), psi=rs(psi), theta=rs(theta), phi=rs(phi),
                           x=rs(x0 + v * t), y=rs(y), z=rs(z),
-                          tau=rs(np.where(np.arange(k) < done[:, None], t_eval, np.nan))
-                          if pseudo else None,
+                          tau=rs(np.where(filled, t_eval, np.nan)) if pseudo else None,
                           t_events=[], state_events=[], y_events=[], tau_events=None,
                           event_names=[], status=rs(status), message=messages,
                           nfev=rs(info[:, 2].astype(int)), naccept=None, nreject=None,
