@@ -694,6 +694,20 @@ typedef struct {
        finder's iterates) it follows the other minimum found there */
     double s_scan;          /* largest s of a global scan               */
     double Yb2[2], dl2[2];  /* the other minimum of each wheel (NaN: none) */
+    /* 1: every event evaluation scans globally.  A wheel can have several
+       other minima; the one followed inside a step is the lowest at its
+       start, and another may overtake it and reach the contact's gap
+       first within the same step (S1002 on 1:20 near 6 mm).  The jump
+       found on the followed one then comes too late: ym_run runs that
+       piece again with global events, which find the first one. */
+    int global_events;
+    /* where the last jump was (s, wheel): there the branch just left has
+       the contact's gap, and the wheel's event function starts at zero,
+       which would hide another minimum reaching the contact right after
+       (S1002 on 1:20 jumps twice within 4 cm): its start is set just
+       above zero so that the next crossing is seen */
+    double s_jump;
+    int k_jump;
 } ymctx;
 
 /* The other minimum of wheel k at c's pose, followed from m->Yb2[k]. */
@@ -735,6 +749,10 @@ static int ym_rhs(double s, const double *x, double *f, void *ctx)
     return WS_OK;
 }
 
+/* how far below the contact's gap the other minimum may lie at a located
+   jump: the root finder's tolerance on the gap, with room [m] */
+#define YM_JUMP_GAP 1e-9
+
 /* events 0, 1: the other minimum of wheel 0, 1 reaches the contact's gap
    (the jump); event 2: a contact angle reaches 45 degrees (the flange,
    where the single-point model ends); event 3: psi = 0 */
@@ -749,7 +767,7 @@ static int ym_events(double s, const double *x, double *g, void *ctx)
     int st, k;
     (void)s;
     if ((st = ym_contact(m, x, &c))) return st;
-    if (s > m->s_scan) {
+    if (s > m->s_scan || m->global_events) {
         if ((st = scan_other(m->pg, &c, dg, Yb2, m->dl2))) return st;
         m->s_scan = s;
         m->Yb2[0] = Yb2[0];
@@ -767,6 +785,7 @@ static int ym_events(double s, const double *x, double *g, void *ctx)
         }
     }
     for (k = 0; k < 2; k++) g[k] = dg[k] < 1.0 ? dg[k] : 1.0;
+    if (s == m->s_jump && g[m->k_jump] < YM_JUMP_GAP) g[m->k_jump] = YM_JUMP_GAP;
     g[YM_EV_FLANGE] = YM_FLANGE - fmax(c.contact_angle[0], c.contact_angle[1]);
     g[YM_EV_PSI] = x[1];
     return WS_OK;
@@ -801,7 +820,13 @@ static int check_opts(const ws_ymotion_opts *o)
     return WS_OK;
 }
 
-/* At a located jump of wheel k at state x: continue on the other minimum. */
+/* ym_switch's answer when the jump was located on the wrong other minimum */
+#define YM_RELOCATE 1
+
+/* At a located jump of wheel k at state x: continue on the other minimum.
+   YM_RELOCATE where a global scan finds a minimum of either wheel already
+   clearly below the contact's gap (the jump came too late: see
+   ymctx.global_events). */
 static int ym_switch(ymctx *m, const double *x, double s, int k, ws_yjump *jumps,
                      int cap_jumps, int *njumps)
 {
@@ -810,6 +835,7 @@ static int ym_switch(ymctx *m, const double *x, double s, int k, ws_yjump *jumps
     int st;
     if ((st = ym_contact(m, x, &c))) return st;
     if ((st = ws_ycontact_other(m->pg, &c, dg, Yb2))) return st;
+    if (!m->global_events && (dg[0] < -YM_JUMP_GAP || dg[1] < -YM_JUMP_GAP)) return YM_RELOCATE;
     if (!isfinite(Yb2[k])) return WS_ECONVERGE;
     seed = c;
     seed.wheel_axial[k] = Yb2[k];
@@ -822,6 +848,8 @@ static int ym_switch(ymctx *m, const double *x, double s, int k, ws_yjump *jumps
     }
     (*njumps)++;
     m->s_scan = -HUGE_VAL;      /* the other minimum is now the old branch */
+    m->s_jump = s;
+    m->k_jump = k;
     return WS_OK;
 }
 
@@ -895,10 +923,15 @@ static int ym_run(const ws_pgeom *pg, const ws_ycontact *c0, const ws_ymotion_op
     m.nested = o->nested;
     m.cur = *c0;
     m.s_scan = -HUGE_VAL;
+    m.global_events = 0;
+    m.s_jump = NAN;
+    m.k_jump = 0;
     x[0] = c0->y; x[1] = c0->psi;
     ym_problem(&p, &m, o, stop_psi);
     for (;;) {
         long before = done;
+        double s_piece = s, x_piece[2];
+        x_piece[0] = x[0]; x_piece[1] = x[1];
         seg = m.cur;
         /* a piece that starts on a flange (the start, or a jump onto it) */
         if (seg.flange[0] || seg.flange[1]) return WS_EDOMAIN;
@@ -937,7 +970,19 @@ static int ym_run(const ws_pgeom *pg, const ws_ycontact *c0, const ws_ymotion_op
         if (wev[out.n_ev - 1] == YM_EV_PSI) break;
         if (wev[out.n_ev - 1] == YM_EV_FLANGE) return WS_EDOMAIN;
         if (*njumps >= o->max_jumps) return WS_EMAXSTEPS;
-        if ((st = ym_switch(&m, x, s, wev[out.n_ev - 1], jumps, cap_jumps, njumps))) return st;
+        st = ym_switch(&m, x, s, wev[out.n_ev - 1], jumps, cap_jumps, njumps);
+        if (st == YM_RELOCATE) {
+            /* the piece again from its start, every event scanning globally */
+            m.global_events = 1;
+            m.cur = seg;
+            m.s_scan = -HUGE_VAL;
+            s = s_piece; x[0] = x_piece[0]; x[1] = x_piece[1];
+            done = before;
+            if (ds) ds->nrec = ds->first[--ds->npiece];
+            continue;
+        }
+        if (st) return st;
+        m.global_events = 0;
         if (s >= s_end) break;
     }
     /* a sample at s_end itself when the last piece ended there by a jump */

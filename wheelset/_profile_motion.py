@@ -29,8 +29,9 @@ _WHY = {
     _core.WS_ENOCONTACT: "a wheel is nowhere above its rail (derailed)",
     _core.WS_ECONVERGE: "the contact iteration did not converge (a branch of the contact "
                         "ended, or the roll iteration failed)",
-    _core.WS_EDOMAIN: f"|psi| must be below {PSI_LIMIT} rad, and a motion ends where a contact "
-                      "reaches the flange (contact angle 45 degrees)",
+    _core.WS_EDOMAIN: "the motion reached the end of the single-contact model: a contact at "
+                      "the flange (contact angle 45 degrees), or a yaw of "
+                      f"{PSI_LIMIT} rad",
     _core.WS_ESINGULAR: "the line through the contact points gives no finite rolling rate",
     _core.WS_ENOORBIT: "no closed orbit: psi does not return to zero within 100 m of track, "
                        "or the start lies at the end of a profile's data",
