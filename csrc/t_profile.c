@@ -15,31 +15,7 @@
 
 #define PI 3.14159265358979323846
 
-static int verbose = 0, nfail = 0, ncheck = 0;
-
-static void vvd(double val, double valok, double dval, const char *func, const char *test)
-{
-    double a = val - valok;
-    ncheck++;
-    if (!(fabs(a) <= dval)) {
-        nfail++;
-        printf("%s failed: %s want %.17g got %.17g (|diff| %.3g > %.3g)\n", func, test, valok, val,
-               fabs(a), dval);
-    } else if (verbose) {
-        printf("%s passed: %s want %.17g got %.17g\n", func, test, valok, val);
-    }
-}
-
-static void viv(int ival, int ivalok, const char *func, const char *test)
-{
-    ncheck++;
-    if (ival != ivalok) {
-        nfail++;
-        printf("%s failed: %s want %d got %d\n", func, test, ivalok, ival);
-    } else if (verbose) {
-        printf("%s passed: %s want %d\n", func, test, ivalok);
-    }
-}
+#include "t_check.h"
 
 #define NP 561
 static double X[4][NP], F[4][NP], W[4][WS_SPLINE_WORK(NP)];
@@ -336,10 +312,5 @@ int main(int argc, char **argv)
     t_bicone();
     t_en15302_linear();
     t_jump();
-    if (nfail) {
-        printf("t_profile validation failed: %d of %d checks\n", nfail, ncheck);
-        return 1;
-    }
-    printf("t_profile validation successful (%d checks)\n", ncheck);
-    return 0;
+    return t_summary("t_profile");
 }

@@ -18,30 +18,7 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-static int verbose = 0, nfail = 0, ncheck = 0;
-
-static void vvd(double val, double valok, double dval, const char *func, const char *test)
-{
-    double a = val - valok;
-    ncheck++;
-    if (!(fabs(a) <= dval)) {
-        nfail++;
-        printf("%s failed: %s want %.17g got %.17g (|diff| %.3g > %.3g)\n", func, test, valok, val, fabs(a), dval);
-    } else if (verbose) {
-        printf("%s passed: %s want %.17g got %.17g\n", func, test, valok, val);
-    }
-}
-
-static void viv(int ival, int ivalok, const char *func, const char *test)
-{
-    ncheck++;
-    if (ival != ivalok) {
-        nfail++;
-        printf("%s failed: %s want %d got %d\n", func, test, ivalok, ival);
-    } else if (verbose) {
-        printf("%s passed: %s want %d got %d\n", func, test, ivalok, ival);
-    }
-}
+#include "t_check.h"
 
 /* R = Rx(theta) Rz(psi) Ry(phi), eq. (11), applied to b */
 static void rot3(double psi, double theta, double phi, const double b[3], double o[3])
@@ -284,10 +261,5 @@ int main(int argc, char **argv)
     t_field();
     t_dynamics();
     t_overflow();
-    if (nfail) {
-        printf("t_wheelset validation failed: %d of %d checks\n", nfail, ncheck);
-        return 1;
-    }
-    printf("t_wheelset validation successful (%d checks)\n", ncheck);
-    return 0;
+    return t_summary("t_wheelset");
 }

@@ -15,31 +15,7 @@
 #include "ws_yaw.h"
 #include "ws_orbit.h"
 
-static int verbose = 0, nfail = 0, ncheck = 0;
-
-static void vvd(double val, double valok, double dval, const char *func, const char *test)
-{
-    double a = val - valok;
-    ncheck++;
-    if (!(fabs(a) <= dval)) {
-        nfail++;
-        printf("%s failed: %s want %.17g got %.17g (|diff| %.3g > %.3g)\n", func, test, valok, val,
-               fabs(a), dval);
-    } else if (verbose) {
-        printf("%s passed: %s want %.17g got %.17g\n", func, test, valok, val);
-    }
-}
-
-static void viv(int ival, int ivalok, const char *func, const char *test)
-{
-    ncheck++;
-    if (ival != ivalok) {
-        nfail++;
-        printf("%s failed: %s want %d got %d\n", func, test, ivalok, ival);
-    } else if (verbose) {
-        printf("%s passed: %s want %d\n", func, test, ivalok);
-    }
-}
+#include "t_check.h"
 
 #define NP 1201
 static double X[4][NP], F[4][NP], W[4][WS_SPLINE_WORK(NP)];
@@ -252,6 +228,5 @@ int main(int argc, char **argv)
     t_bicone_wavelength();
     t_track_is_solve();
     t_ysimulate();
-    printf("t_yaw: %d checks, %d failed\n", ncheck, nfail);
-    return nfail != 0;
+    return t_summary("t_yaw");
 }

@@ -19,6 +19,8 @@ def test_c_validation_programs(tmp_path):
     assert res.returncode == 0, out
     assert "t_ode validation successful" in out
     assert "t_wheelset validation successful" in out
+    assert "t_profile validation successful" in out
+    assert "t_yaw validation successful" in out
     # the core must compile without warnings under -Wall -Wextra -pedantic
     assert "warning:" not in out, out
 
