@@ -16,6 +16,7 @@
 #define PI 3.14159265358979323846
 
 #include "t_check.h"
+#include "t_bicone.h"
 
 #define NP 561
 static double X[4][NP], F[4][NP], W[4][WS_SPLINE_WORK(NP)];
@@ -24,21 +25,7 @@ static double X[4][NP], F[4][NP], W[4][WS_SPLINE_WORK(NP)];
    each nominal contact, circles of radius r about the rail axes (d, -z0) */
 static void bicone(const ws_geometry *g, ws_pgeom *pg, double scan)
 {
-    int i, k;
-    const double *xp[4] = {X[0], X[1], X[2], X[3]}, *fp[4] = {F[0], F[1], F[2], F[3]};
-    double *wp[4] = {W[0], W[1], W[2], W[3]};
-    int n[4] = {NP, NP, NP, NP};
-    for (i = 0; i < NP; i++) {
-        double s = -0.07 + 0.14 * i / (NP - 1), u = -0.15 + 0.30 * i / (NP - 1);
-        X[0][i] = g->d0 + s;          F[0][i] = g->R - g->h * X[0][i];
-        X[1][i] = -g->d0 + s;         F[1][i] = g->R + g->h * X[1][i];
-        for (k = 2; k < 4; k++) {
-            double c = k == 2 ? g->d : -g->d;
-            X[k][i] = c + u;
-            F[k][i] = -g->z0 + sqrt(g->r * g->r - u * u);
-        }
-    }
-    viv(ws_pgeom_init(pg, xp, fp, n, wp, scan), WS_OK, "ws_pgeom_init", "bicone");
+    viv(t_bicone_pair(g, pg, scan, 0.0, NP, X[0], F[0], W[0]), WS_OK, "ws_pgeom_init", "bicone");
 }
 
 static void t_spline(void)

@@ -16,6 +16,7 @@
 #include "ws_orbit.h"
 
 #include "t_check.h"
+#include "t_bicone.h"
 
 #define NP 1201
 static double X[4][NP], F[4][NP], W[4][WS_SPLINE_WORK(NP)];
@@ -24,23 +25,7 @@ static double X[4][NP], F[4][NP], W[4][WS_SPLINE_WORK(NP)];
    curv != 0 bends the wheels into rho = R - h |Yb| - curv (|Yb| - d0)^2 */
 static void pair(const ws_geometry *g, ws_pgeom *pg, double scan, double curv)
 {
-    int i, k;
-    const double *xp[4] = {X[0], X[1], X[2], X[3]}, *fp[4] = {F[0], F[1], F[2], F[3]};
-    double *wp[4] = {W[0], W[1], W[2], W[3]};
-    int n[4] = {NP, NP, NP, NP};
-    for (i = 0; i < NP; i++) {
-        double s = -0.07 + 0.14 * i / (NP - 1), u = -0.15 + 0.30 * i / (NP - 1);
-        X[0][i] = g->d0 + s;
-        F[0][i] = g->R - g->h * X[0][i] - curv * s * s;
-        X[1][i] = -g->d0 + s;
-        F[1][i] = g->R + g->h * X[1][i] - curv * s * s;
-        for (k = 2; k < 4; k++) {
-            double c = k == 2 ? g->d : -g->d;
-            X[k][i] = c + u;
-            F[k][i] = -g->z0 + sqrt(g->r * g->r - u * u);
-        }
-    }
-    viv(ws_pgeom_init(pg, xp, fp, n, wp, scan), WS_OK, "ws_pgeom_init", "pair");
+    viv(t_bicone_pair(g, pg, scan, curv, NP, X[0], F[0], W[0]), WS_OK, "ws_pgeom_init", "pair");
 }
 
 static void t_bicone_contact(void)
