@@ -24,7 +24,7 @@ $(BUILD)/t_profile: t_profile.c $(CORE) $(wildcard *.h) | $(BUILD)
 $(BUILD)/t_yaw: t_yaw.c $(CORE) $(wildcard *.h) | $(BUILD)
 	$(CC) $(CFLAGS) -o $@ t_yaw.c $(CORE) $(LDLIBS)
 
-$(BUILD)/t_dims: t_dims.c ws_dims.c ws_dims.h ws_status.h | $(BUILD)
+$(BUILD)/t_dims: t_dims.c ws_dims.c ws_dims.h ws_status.h t_check.h | $(BUILD)
 	$(CC) $(CFLAGS) -o $@ t_dims.c ws_dims.c $(LDLIBS)
 
 $(BUILD)/bench_wheelset: bench_wheelset.c $(CORE) $(wildcard *.h) | $(BUILD)

@@ -78,57 +78,31 @@ static int refine_min(side *S, double a, double b, double x0, double *xm, double
     return WS_OK;
 }
 
-/* The lowest and next-lowest local minima of one wheel's gap over the whole
-   wheel.  The search visits every stride-th knot of the wheel's spline (the
-   radius there is a stored value, and the rail is evaluated along a
-   monotone sweep), keeps the discrete minima, and refines those that can
-   matter: a discrete minimum lies above its true one by at most
-   g'' (spacing/2)^2 / 2, a few micrometres for rail-head curvatures, so only
-   candidates within SCAN_MARGIN of the lowest are refined.
-   edge: the lowest lies at the end of the data. */
-typedef struct {
-    double Yb, g;          /* lowest minimum */
-    double Yb2, g2;        /* next-lowest distinct minimum (g2 = +inf if none) */
-    int edge;
-} minima;
+#define GAP_TIE 1e-12
+
+/* ------------------------------------------------------------ the scan */
 
 #define SCAN_MARGIN 2e-5
-#define GAP_TIE 1e-12
 #define MAXCAND 64
 
-static int scan_side(side *S, int stride, minima *m)
+int ws_scan_minima(const ws_spline *w, int j0, int j1, int stride, int stop_past,
+                   const ws_scan_ops *ops, ws_minima *m)
 {
-    const ws_spline *w = S->w;
-    int n = w->n, j, jp1 = -1, jp2 = -1, nc = 0, c, found = 0;
-    double gp1 = HUGE_VAL, gp2 = HUGE_VAL, best = HUGE_VAL;
+    int j, jp1 = -1, jp2 = -1, nc = 0, c, found = 0;
+    double gp1 = HUGE_VAL, gp2 = HUGE_VAL, best = HUGE_VAL, ap1 = 0.0;
     int cj[MAXCAND], clo[MAXCAND], chi[MAXCAND];
-    double cg[MAXCAND];
+    double cg[MAXCAND], ca[MAXCAND];
     m->g = m->g2 = HUGE_VAL;
     m->Yb = m->Yb2 = NAN;
+    m->aux = 0.0;
     m->edge = 0;
-    {
-        /* start a sample before the first wheel knot that can be above the
-           rail: Y = y + Yb cos + rho sin increases along the wheel */
-        const ws_spline *r = S->r;
-        double Ylo = r->x[0];
-        int lo = 0, hi = n - 1;
-        while (hi - lo > 1) {
-            int mid = (lo + hi) / 2;
-            if (S->y + w->x[mid] * S->ct + w->f[mid] * S->st < Ylo) lo = mid; else hi = mid;
-        }
-        j = lo - lo % stride - stride;
-        if (j < 0) j = 0;
-    }
+    j = j0;
     for (;;) {
-        double g = HUGE_VAL;
+        double g = HUGE_VAL, a = 0.0;
         int jj = j;               /* -1: the sentinel after the last knot */
         if (jj >= 0) {
-            double Yb = w->x[jj], rho = w->f[jj], zr;
-            double Y = S->y + Yb * S->ct + rho * S->st;
-            if (ws_spline_fast(S->r, Y, &zr) == 0) {
-                g = Yb * S->st - rho * S->ct - zr;
-                found = 1;
-            }
+            if (ops->knot(ops->ctx, jj, &g, &a) == WS_OK) found = 1;
+            else g = HUGE_VAL;
         }
         if (jp1 >= 0 && gp1 < HUGE_VAL && gp1 <= gp2 && gp1 < g) {
             /* a discrete minimum at the previous sample */
@@ -143,37 +117,124 @@ static int scan_side(side *S, int stride, minima *m)
             if (slot >= 0) {
                 cj[slot] = jp1;
                 cg[slot] = gp1;
+                ca[slot] = ap1;
                 clo[slot] = gp2 < HUGE_VAL ? jp2 : -1;
                 chi[slot] = g < HUGE_VAL ? jj : -1;
                 if (gp1 < best) best = gp1;
             }
         }
         gp2 = gp1; jp2 = jp1;
-        gp1 = g; jp1 = jj;
+        gp1 = g; jp1 = jj; ap1 = a;
         if (jj < 0) break;
-        if (g == HUGE_VAL && found && jp2 >= 0 && gp2 == HUGE_VAL) break;   /* past the rail */
-        if (j == n - 1) j = -1;
-        else { j += stride; if (j > n - 1) j = n - 1; }
+        if (stop_past && g == HUGE_VAL && found && jp2 >= 0 && gp2 == HUGE_VAL) break;
+        if (j >= j1) j = -1;
+        else { j += stride; if (j > j1) j = j1; }
     }
     if (!found || nc == 0) return WS_ENOCONTACT;
     for (c = 0; c < nc; c++) {
-        double xm = w->x[cj[c]], gm = cg[c];
+        double xm = w->x[cj[c]], gm = cg[c], am = ca[c];
         int at_edge = clo[c] < 0 || chi[c] < 0;
-        if (!at_edge && cg[c] <= best + SCAN_MARGIN) {
-            double lo = w->x[clo[c]], hi = w->x[chi[c]], dlo, dhi, gg;
-            if (gap_at(S, lo, &gg, &dlo, NULL, NULL) == WS_OK &&
-                gap_at(S, hi, &gg, &dhi, NULL, NULL) == WS_OK && dlo < 0 && dhi > 0) {
-                if (refine_min(S, lo, hi, xm, &xm, &gm)) { xm = w->x[cj[c]]; gm = cg[c]; }
-            }
+        if (!at_edge && cg[c] <= best + SCAN_MARGIN &&
+            ops->refine(ops->ctx, clo[c], cj[c], chi[c], &xm, &gm, &am) != WS_OK) {
+            /* no bracket or no convergence: the discrete minimum stands */
+            xm = w->x[cj[c]];
+            gm = cg[c];
+            am = ca[c];
         }
         if (gm < m->g) {
-            if (m->g < HUGE_VAL && fabs(m->Yb - xm) > 1e-9) { m->g2 = m->g; m->Yb2 = m->Yb; }
-            m->g = gm; m->Yb = xm; m->edge = at_edge;
-        } else if (gm < m->g2 && fabs(m->Yb - xm) > 1e-9) {
+            if (m->g < HUGE_VAL && fabs(m->Yb - xm) > WS_SAME_POINT) {
+                m->g2 = m->g;
+                m->Yb2 = m->Yb;
+            }
+            m->g = gm; m->Yb = xm; m->aux = am; m->edge = at_edge;
+        } else if (gm < m->g2 && fabs(m->Yb - xm) > WS_SAME_POINT) {
             m->g2 = gm; m->Yb2 = xm;
         }
     }
     return WS_OK;
+}
+
+int ws_scan_verdict(ws_minima *m, double Yb, double G, int *edge_hit)
+{
+    /* gaps that differ by under GAP_TIE are a tie (two-point contact): a
+       switch for less would chase rounding in flat, fold-like gaps */
+    if (m->g < G - GAP_TIE && fabs(m->Yb - Yb) > WS_SAME_POINT) {
+        if (m->edge) {
+            /* the wheel is lowest over the end of a profile's data: the
+               contact lies beyond what the data describe (no smooth minimum
+               to iterate on); report the followed one, flagged */
+            *edge_hit = 1;
+            m->g2 = m->g;
+            m->Yb2 = m->Yb;
+            m->g = G;
+            m->Yb = Yb;
+            return 0;
+        }
+        return 1;
+    }
+    if (fabs(m->Yb - Yb) <= WS_SAME_POINT) {
+        /* the scan refined the same minimum: keep the followed value */
+        m->Yb = Yb;
+        m->g = G;
+    } else {
+        /* the scan's lowest is another point no lower than the followed
+           one: the followed one is the contact, that one the second point */
+        if (!(m->g2 < m->g) || fabs(m->Yb2 - Yb) <= WS_SAME_POINT) {
+            m->g2 = m->g;
+            m->Yb2 = m->Yb;
+        }
+        m->g = G;
+        m->Yb = Yb;
+    }
+    return 0;
+}
+
+/* The zero-yaw gap for ws_scan_minima: at the knot itself the radius is a
+   stored value, and the rail is evaluated along a monotone sweep */
+static int knot_gap(void *ctx, int j, double *g, double *aux)
+{
+    side *S = (side *)ctx;
+    double Yb = S->w->x[j], rho = S->w->f[j], zr;
+    double Y = S->y + Yb * S->ct + rho * S->st;
+    (void)aux;
+    if (ws_spline_fast(S->r, Y, &zr)) return WS_EDOMAIN;
+    *g = Yb * S->st - rho * S->ct - zr;
+    return WS_OK;
+}
+
+static int knot_refine(void *ctx, int lo, int j, int hi, double *Yb, double *g, double *aux)
+{
+    side *S = (side *)ctx;
+    const ws_spline *w = S->w;
+    double dlo, dhi, gg;
+    (void)j;
+    (void)aux;
+    if (gap_at(S, w->x[lo], &gg, &dlo, NULL, NULL) != WS_OK ||
+        gap_at(S, w->x[hi], &gg, &dhi, NULL, NULL) != WS_OK || !(dlo < 0 && dhi > 0))
+        return WS_ECONVERGE;
+    return refine_min(S, w->x[lo], w->x[hi], *Yb, Yb, g);
+}
+
+/* The lowest and next-lowest local minima of one wheel's gap at zero yaw
+   (ws_scan_minima), the scan starting a sample before the first wheel knot
+   that can be above the rail. */
+static int scan_side(side *S, int stride, ws_minima *m)
+{
+    const ws_spline *w = S->w, *r = S->r;
+    double Ylo = r->x[0];
+    int lo = 0, hi = w->n - 1, j0;
+    ws_scan_ops ops;
+    /* Y = y + Yb cos + rho sin increases along the wheel */
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (S->y + w->x[mid] * S->ct + w->f[mid] * S->st < Ylo) lo = mid; else hi = mid;
+    }
+    j0 = lo - lo % stride - stride;
+    if (j0 < 0) j0 = 0;
+    ops.knot = knot_gap;
+    ops.refine = knot_refine;
+    ops.ctx = S;
+    return ws_scan_minima(w, j0, w->n - 1, stride, 1, &ops, m);
 }
 
 /* The branch followed by the roll iteration is lost: its local minimum
@@ -234,19 +295,14 @@ static void side_setup(side *S, const ws_pgeom *pg, int k, double y, double thet
     S->st = sin(theta);
 }
 
-/* Solve G_L(theta) = G_R(theta) on the branches starting at Yb[0..1]. */
-static int roll_iterate(const ws_pgeom *pg, double y, double *theta, double Yb[2], double G[2])
+int ws_roll_solve(ws_roll_side_fn side, void *ctx, double bracket, double *theta)
 {
-    /* rolls beyond 50 mrad put a wheelset off its rails: the bracket */
-    double th = *theta, lo = -0.05, hi = 0.05, F, dF, dG[2];
+    double th = *theta, lo = -bracket, hi = bracket, F, dF, G[2], dG[2];
     int it, k, st;
-    side S[2];
-    S[0].hw = S[0].hr = S[1].hw = S[1].hr = 0;
     for (it = 0; it < 100; it++) {
         double thn;
         for (k = 0; k < 2; k++) {
-            side_setup(&S[k], pg, k, y, th);
-            st = track_side(&S[k], Yb[k], pg->scan, &Yb[k], &G[k], &dG[k]);
+            st = side(ctx, k, th, &G[k], &dG[k]);
             if (st) { *theta = th; return st; }
         }
         F = G[0] - G[1];
@@ -261,16 +317,45 @@ static int roll_iterate(const ws_pgeom *pg, double y, double *theta, double Yb[2
     if (it == 100) return WS_ECONVERGE;
     /* final evaluation at the converged roll */
     for (k = 0; k < 2; k++) {
-        side_setup(&S[k], pg, k, y, th);
-        st = track_side(&S[k], Yb[k], pg->scan, &Yb[k], &G[k], &dG[k]);
+        st = side(ctx, k, th, &G[k], &dG[k]);
         if (st) return st;
     }
     *theta = th;
     return WS_OK;
 }
 
+/* The zero-yaw roll iteration's wheels: the minimum followed from Yb[k] */
+typedef struct {
+    const ws_pgeom *pg;
+    double y, *Yb, *G;
+    side S[2];
+} rside;
+
+static int roll_side(void *ctx, int k, double theta, double *G, double *dG)
+{
+    rside *R = (rside *)ctx;
+    int st;
+    side_setup(&R->S[k], R->pg, k, R->y, theta);
+    st = track_side(&R->S[k], R->Yb[k], R->pg->scan, &R->Yb[k], &R->G[k], dG);
+    if (st == WS_OK) *G = R->G[k];
+    return st;
+}
+
+/* Solve G_L(theta) = G_R(theta) on the branches starting at Yb[0..1]. */
+static int roll_iterate(const ws_pgeom *pg, double y, double *theta, double Yb[2], double G[2])
+{
+    rside R;
+    R.pg = pg;
+    R.y = y;
+    R.Yb = Yb;
+    R.G = G;
+    R.S[0].hw = R.S[0].hr = R.S[1].hw = R.S[1].hr = 0;
+    /* rolls beyond 50 mrad put a wheelset off its rails: the bracket */
+    return ws_roll_solve(roll_side, &R, 0.05, theta);
+}
+
 static int fill_contact(const ws_pgeom *pg, double y, double th, const double Yb[2],
-                        const double G[2], const minima m[2], ws_pcontact2d *c)
+                        const double G[2], const ws_minima m[2], ws_pcontact2d *c)
 {
     int k;
     double ct = cos(th), st = sin(th);
@@ -302,7 +387,7 @@ static int fill_contact(const ws_pgeom *pg, double y, double th, const double Yb
    converges; it costs some twenty scans where the branch iteration needs
    one, and serves where the branch iteration cycles: noisy measured
    profiles whose gap has many near-equal minima. */
-typedef struct { const ws_pgeom *pg; double y; minima m[2]; } gctx;
+typedef struct { const ws_pgeom *pg; double y; ws_minima m[2]; } gctx;
 
 static int global_F(double th, void *ctx, double *F)
 {
@@ -320,7 +405,7 @@ static int global_F(double th, void *ctx, double *F)
 }
 
 static int solve_global(const ws_pgeom *pg, double y, double th0, double *th, double Yb[2],
-                        double G[2], minima m[2])
+                        double G[2], ws_minima m[2])
 {
     gctx c;
     double a = th0 - 1e-3, b = th0 + 1e-3, fa, fb, root;
@@ -361,7 +446,7 @@ static int solve_from(const ws_pgeom *pg, double y, double th, const ws_pcontact
                       ws_pcontact2d *c)
 {
     double Yb[2], G[2], th0;
-    minima m[2];
+    ws_minima m[2];
     side S[2];
     int k, st, outer, edge_hit[2] = {0, 0};
     if (!isfinite(y)) return WS_ENONFINITE;
@@ -404,37 +489,9 @@ static int solve_from(const ws_pgeom *pg, double y, double th, const ws_pcontact
             side_setup(&S[k], pg, k, y, th);
             st = scan_side(&S[k], pg->stride[k], &m[k]);
             if (st) break;
-            /* gaps that differ by under GAP_TIE are a tie (two-point contact):
-               a switch for less would chase rounding in flat, fold-like gaps */
-            if (m[k].g < G[k] - GAP_TIE && fabs(m[k].Yb - Yb[k]) > 1e-9) {
-                if (m[k].edge) {
-                    /* the wheel is lowest over the end of a profile's data:
-                       the contact lies beyond what the data describe (no
-                       smooth minimum to iterate on); report the tracked one,
-                       flagged */
-                    edge_hit[k] = 1;
-                    m[k].g2 = m[k].g;
-                    m[k].Yb2 = m[k].Yb;
-                    m[k].g = G[k];
-                    m[k].Yb = Yb[k];
-                    continue;
-                }
+            if (ws_scan_verdict(&m[k], Yb[k], G[k], &edge_hit[k])) {
                 Yb[k] = m[k].Yb;
                 same = 0;
-            } else if (fabs(m[k].Yb - Yb[k]) <= 1e-9) {
-                /* the scan refined the same minimum: keep the tracked value */
-                m[k].Yb = Yb[k];
-                m[k].g = G[k];
-            } else {
-                /* the scan's lowest is another point no lower than the
-                   tracked one: the tracked one is the contact, that one the
-                   second point */
-                if (!(m[k].g2 < m[k].g) || fabs(m[k].Yb2 - Yb[k]) <= 1e-9) {
-                    m[k].g2 = m[k].g;
-                    m[k].Yb2 = m[k].Yb;
-                }
-                m[k].g = G[k];
-                m[k].Yb = Yb[k];
             }
         }
         if (st || same) break;

@@ -33,6 +33,96 @@ typedef struct {
     int stride[2];        /* the search visits every stride-th knot of each wheel    */
 } ws_pgeom;
 
+/* ------------------------------------------------------------ the scan
+ * The global search for the contact of one wheel, shared by the zero-yaw
+ * contact (here) and the yawed one (ws_yaw.c): the wheel's gap function
+ * differs (the generator curve itself, or the envelope of the projected
+ * circles), the search does not.
+ */
+
+/* Two minima of a gap closer than this along the wheel are one point [m] */
+#define WS_SAME_POINT 1e-9
+
+/* The minima one scan finds */
+typedef struct {
+    double Yb, g;     /* lowest minimum: axial coordinate [m], gap [m]                */
+    double aux;       /* the caller's value with it (the circle angle delta with yaw;
+                         0 if the caller keeps none)                                  */
+    double Yb2, g2;   /* next-lowest distinct minimum (g2 = +inf, Yb2 NaN if none)    */
+    int edge;         /* 1: the lowest lies at the end of the data                    */
+} ws_minima;
+
+/* The gap of one wheel as the scan sees it */
+typedef struct {
+    /* the discrete gap at wheel knot j, in the scan's order: WS_OK with *g
+       (and *aux, the caller's value kept with a candidate); nonzero where the
+       knot is not above the rail (*aux then not used) */
+    int (*knot)(void *ctx, int j, double *g, double *aux);
+    /* the local minimum bracketed by knots lo < j < hi, from knot j's
+       discrete one in *Yb, *g, *aux: WS_OK with them refined; nonzero (no
+       bracket, no convergence) and the scan keeps the discrete values */
+    int (*refine)(void *ctx, int lo, int j, int hi, double *Yb, double *g, double *aux);
+    void *ctx;
+} ws_scan_ops;
+
+/*
+ * ws_scan_minima - the lowest and next-lowest local minima of a wheel's gap
+ * over the whole wheel.
+ * Given:    w, the wheel's spline (its knots are visited); j0 <= j1, the
+ *           first and the last knot visited (0 and n - 1: all of them; the
+ *           knots outside must not be above the rail); stride >= 1 (every
+ *           stride-th knot from j0, then j1);
+ *           stop_past: 1 stops after two knots off the rail once the wheel
+ *           has been above it (the wheel has left the rail for good: the
+ *           rail's Y increases along the wheel), 0 visits every knot; ops
+ * Returned: m
+ * Status:   0; WS_ENOCONTACT if no knot is above the rail or no discrete
+ *           minimum exists
+ * Notes:    The discrete minima of the visited knots are candidates (the
+ *           lowest 64 kept); a discrete minimum lies above its true one by
+ *           at most g'' (spacing/2)^2 / 2, a few micrometres for rail-head
+ *           curvatures, so only candidates within 2e-5 m of the lowest are
+ *           refined (ops->refine), and a candidate at the end of the data is
+ *           kept as it is and flagged (edge).  ops->knot is called in the
+ *           order of the sweep, so it may carry state from knot to knot.
+ */
+int ws_scan_minima(const ws_spline *w, int j0, int j1, int stride, int stop_past,
+                   const ws_scan_ops *ops, ws_minima *m);
+
+/*
+ * ws_scan_verdict - the minimum followed on a wheel, at Yb with gap G,
+ * against a global scan of that wheel at the same pose (m).
+ * Returned: 1: the scan's lowest (m->Yb, m->aux) is lower by more than
+ *           1e-12 m elsewhere: the contact is there (m unchanged); 0: the
+ *           followed minimum is the contact, and m says so (m->Yb = Yb,
+ *           m->g = G, m->Yb2 and m->g2 the next-lowest other point); also
+ *           0, with *edge_hit = 1, where the scan's lowest lies at the end
+ *           of the data (no smooth minimum there: the followed one stays,
+ *           the scan's becomes the second point)
+ */
+int ws_scan_verdict(ws_minima *m, double Yb, double G, int *edge_hit);
+
+/* One wheel's part of the roll iteration (ws_roll_solve): with the roll at
+   theta, the gap G of the minimum followed on wheel k (0 left, 1 right) and
+   its derivative dG = dG/dtheta.  Returns WS_OK or a status that ends the
+   iteration. */
+typedef int (*ws_roll_side_fn)(void *ctx, int k, double theta, double *G, double *dG);
+
+/*
+ * ws_roll_solve - the roll at which the minima followed on both wheels have
+ * equal gaps, G_0(theta) = G_1(theta) (the centre's height is then the one
+ * at which both touch).
+ * Given:    side, ctx; bracket > 0, the rolls admitted, (-bracket, bracket)
+ *           [rad]; *theta, the start [rad]
+ * Returned: *theta [rad] (also where side fails: the roll it failed at); the
+ *           last call of side for each wheel is at the returned roll
+ * Status:   0; WS_ECONVERGE after 100 iterations; side's status
+ * Notes:    safeguarded Newton on F = G_0 - G_1, which increases with the
+ *           roll (the left wheel rises); to |F| <= 2e-16 (the gaps are
+ *           about 0.5 m: a few ulps) or a step below 1e-16 rad.
+ */
+int ws_roll_solve(ws_roll_side_fn side, void *ctx, double bracket, double *theta);
+
 /* The contact of both wheels at lateral displacement y, zero yaw */
 typedef struct {
     double y;                  /* lateral displacement of the centre               [m]   */

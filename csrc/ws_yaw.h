@@ -77,6 +77,13 @@ int ws_ycontact_solve(const ws_pgeom *pg, double y, double psi, const ws_ycontac
  * Returned: c (gap2, wheel_axial2 are NaN)
  * Status:   0; WS_ECONVERGE where a branch ends (a fold of the gap) or the
  *           roll iteration fails; WS_EDOMAIN; WS_ENONFINITE
+ * Notes:    Newton's method on the five unknowns together (the roll and the
+ *           surface point (Yb, delta) of each wheel: the gap stationary on
+ *           both, equal on both), continued through intermediate poses
+ *           where from's pose is far; where that leaves its guards (see
+ *           ws_yaw.c: joint_track), the nested iterations of
+ *           ws_ycontact_solve from the same seed.  Both converge the same
+ *           equations to rounding: they agree to about 1e-15 m.
  */
 int ws_ycontact_track(const ws_pgeom *pg, double y, double psi, const ws_ycontact *from,
                       ws_ycontact *c);
@@ -113,6 +120,9 @@ typedef struct {
     double rtol, atol;    /* DOP853 tolerances on (y, psi) [1], [m or rad]      */
     int max_jumps;        /* a motion with more contact jumps stops (WS_EMAXSTEPS) */
     long max_steps;       /* per smooth piece                                   */
+    int nested;           /* 1: follow the contact by the nested iterations alone
+                             (roll around Yb around delta: slower, the reference
+                             of the joint Newton step); 0: joint Newton first   */
 } ws_ymotion_opts;
 
 /* One contact jump found on a motion */
@@ -130,9 +140,10 @@ typedef struct {
  * Returned: lambda [m]; y_min, the lateral position at the next psi = 0 [m];
  *           *njumps (all of them, also beyond cap_jumps), jumps[] on the
  *           half orbit from y_max to y_min
- * Status:   0; WS_ENOORBIT if psi does not return to zero within 20 m
- *           of track per metre of ... (a bound of 100 m); integrator and contact
- *           statuses (WS_EMAXSTEPS for too many jumps)
+ * Status:   0; WS_ENOORBIT if psi does not return to zero within 100 m of
+ *           track; WS_EDOMAIN where a contact reaches the flange (contact
+ *           angle 45 degrees: the single-point kinematic model ends there);
+ *           integrator and contact statuses (WS_EMAXSTEPS for too many jumps)
  * Notes:    the motion is reversible: (y, psi, s) -> (y, -psi, -s) maps
  *           motions onto motions (the rails are prismatic, the wheels
  *           axisymmetric), so an orbit through psi = 0 at y_max is closed
@@ -143,7 +154,8 @@ typedef struct {
  *           branch past its jump.
  */
 int ws_ywavelength(const ws_pgeom *pg, double y_max, const ws_ymotion_opts *opts,
-                   double *lambda, double *y_min, ws_yjump *jumps, int cap_jumps, int *njumps);
+                   double *dwork, long cap_dense, double *lambda, double *y_min,
+                   ws_yjump *jumps, int cap_jumps, int *njumps);
 
 /* the most contact jumps on half an orbit that ws_ysimulate handles */
 #define WS_YHALF_JUMPS 64
@@ -158,27 +170,35 @@ typedef struct {
 /*
  * ws_ysimulate - the motion from (y0, psi0), sampled at distances s_eval.
  * Given:    pg; y0 [m], psi0 [rad]; s_eval[n], non-decreasing, any sign [m]
- *           (s = v t); opts; work[n]; uwork[3 n]; jumps/cap_jumps (may be
- *           NULL/0)
+ *           (s = v t); opts; work[n]; uwork[3 n]; dwork[cap_dense *
+ *           WS_ODE_DENSE_LEN(2)], room for the dense output of cap_dense
+ *           steps (may be NULL/0); jumps/cap_jumps (may be NULL/0)
  * Returned: out_x[n][2] = (y, psi) at each s_eval; cout[n] the contact there
  *           (may be NULL; gap2 is NaN where the contact was followed along
  *           its branch); lambda, the wavelength of the orbit [m]; jumps,
  *           *njumps: every jump in [s_eval[0], s_eval[n-1]], in order
  * Status:   0; WS_EPARAM; WS_ENOORBIT (psi does not reach 0 within 100 m:
- *           not an oscillation); WS_EMAXSTEPS (more than WS_YHALF_JUMPS or
+ *           not an oscillation); WS_EDOMAIN (a contact reaches the flange,
+ *           as ws_ywavelength); WS_EMAXSTEPS (more than WS_YHALF_JUMPS or
  *           max_jumps jumps); integrator and contact statuses
  * Notes:    every motion that crosses psi = 0 is closed (reversibility, see
  *           ws_ywavelength): the motion is integrated forward to the first
- *           psi = 0 at s1 and then over the half orbit to the next, once to
- *           find its length lambda/2 and once more with every sample mapped
- *           onto it (sigma = (s - s1) mod lambda; the second half is the
- *           first run backwards with psi mirrored).  So a long span costs
- *           no more integration than one period, and the phase error does
- *           not grow with the number of periods beyond that of lambda.
+ *           psi = 0 at s1 and then over the half orbit to the next, which
+ *           gives its length lambda/2; every sample is mapped onto that half
+ *           (sigma = (s - s1) mod lambda; the second half is the first run
+ *           backwards with psi mirrored) and evaluated on the dense output
+ *           of the half orbit's steps, kept in dwork.  So a long span costs
+ *           no more integration than half a period, and the phase error
+ *           does not grow with the number of periods beyond that of lambda.
+ *           Where the half orbit takes more than cap_dense steps, it is
+ *           integrated a second time with the samples (the same steps: the
+ *           same result to rounding, at twice the cost).  The contact at
+ *           each sample is tracked from the previous sample on the same
+ *           smooth piece (from the piece's start for its first sample).
  */
 int ws_ysimulate(const ws_pgeom *pg, double y0, double psi0, const double *s_eval, long n,
                  const ws_ymotion_opts *opts, ws_ysample *work, double *uwork,
-                 double *out_x, ws_ycontact *cout, double *lambda, ws_yjump *jumps,
-                 int cap_jumps, int *njumps);
+                 double *dwork, long cap_dense, double *out_x, ws_ycontact *cout,
+                 double *lambda, ws_yjump *jumps, int cap_jumps, int *njumps);
 
 #endif
