@@ -9,8 +9,8 @@ the command line.
 
 Scale: threads on all cores by default (the C core releases the GIL in the
 contact tables, the conicity, the exact wavelength and the wheel dimensions;
-what holds it, mostly the parsing of the files' numbers, is 10 to 15 % of a
-wheelset's CPU time: ``benchmarks/bench_fleet.py``), or a Dask cluster (``client=`` / ``--scheduler``), in
+what holds it, mostly the parsing of the files' numbers, is about a tenth of
+a wheelset's CPU time: ``benchmarks/bench_fleet.py``), or a Dask cluster (``client=`` / ``--scheduler``), in
 tasks of up to :data:`DASK_BATCH` wheelsets.  Every wheelset is computed by
 the same function on the same inputs whatever runs it, so the results do not
 depend on the scheduler.
