@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import wheelset
+from wheelset import _profile_wheelset as _pw
 from wheelset import _cli, fleet, profiles
 from wheelset import _fleetgen as gen
 
@@ -396,18 +397,18 @@ def test_cone_wheels_exact_columns_and_notes():
 
 
 def test_rows_do_not_depend_on_the_core_count(synthetic, monkeypatch):
-    """A wheelset's contact tables are computed in one piece in a fleet: split
-    over threads (as ProfileWheelset does for long tables on its own, one
-    piece per core), the branch the contact search starts from at each piece
-    changes delta_r near the jumps in the last digits, and the rows of a
-    cluster whose machines have other core counts would differ."""
+    """A long contact table is cut into pieces whose contact searches start
+    afresh, which moves delta_r near the jumps in the last digits: the cut
+    depends on the table's length only, so that the rows of a cluster whose
+    machines have other core counts are the same."""
     folder, manifest, pairs, serial = synthetic
     for cores in (1, 3, 8):
         monkeypatch.setattr(os, "cpu_count", lambda: cores)
         rows_equal(fleet.evaluate(pairs, workers=1), serial)
     monkeypatch.undo()
-    # the split itself does change the conicity of these wheelsets: the test
-    # above could fail
+    # a ProfileWheelset on its own: the same numbers whatever the cores and
+    # threads, though a different cut of its tables does change them (the
+    # test above could fail)
     p = pairs[0]
     ws = wheelset.Wheelset.from_profiles(profiles.read_wheel(p.left), profiles.rail_60e1(),
                                          wheel_right=profiles.read_wheel(p.right))
@@ -415,7 +416,10 @@ def test_rows_do_not_depend_on_the_core_count(synthetic, monkeypatch):
     for cores in (1, 8):
         monkeypatch.setattr(os, "cpu_count", lambda: cores)
         tabs[cores] = ws.equivalent_conicity(np.array(fleet.AMPLITUDES))
-    assert not np.array_equal(tabs[1], tabs[8])
+    assert np.array_equal(tabs[1], tabs[8])
+    monkeypatch.setattr(_pw, "_TABLE_PIECE", 300)
+    assert not np.array_equal(ws.equivalent_conicity(np.array(fleet.AMPLITUDES)), tabs[1])
+    monkeypatch.undo()
     (r,) = records(head(serial, 1))
     np.testing.assert_array_equal([r[f"tan_gamma_e_{round(a * 1e3)}mm"]
                                    for a in fleet.AMPLITUDES], tabs[1])

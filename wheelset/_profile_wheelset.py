@@ -156,6 +156,10 @@ def _gauge_point(u, z, name):
     return u[i] + t * (u[i + 1] - u[i])
 
 
+#: points per piece of a long contact table (see ProfileWheelset._table)
+_TABLE_PIECE = 1024
+
+
 class ProfileWheelset:
     """A wheelset with real wheel and rail profiles, placed on a track.
 
@@ -234,21 +238,31 @@ class ProfileWheelset:
 
     # ---------------------------------------------------------------- core calls
     def _table(self, y, ytol, maxjumps=256, workers=None):
-        """The core's table over sorted ``y``; long tables are split into one
-        chunk per worker thread (the core releases the GIL), and a jump that
-        falls between two chunks is looked for between their end points."""
+        """The core's table over sorted ``y``; long tables are cut into
+        pieces of about ``_TABLE_PIECE`` points, computed on up to
+        ``workers`` threads (the core releases the GIL), and a jump that
+        falls between two pieces is looked for between their end points.
+
+        The cut depends on the number of points only, never on the threads
+        or the machine's cores: each piece's contact search starts afresh,
+        which moves delta_r near the jumps in the last digits, so a cut per
+        core would make the results depend on the machine."""
         y = np.ascontiguousarray(y, dtype=float)
-        nw = min(workers or os.cpu_count() or 1, max(1, y.size // 256))
-        if nw <= 1:
+        npiece = max(1, -(-y.size // _TABLE_PIECE))
+        if npiece == 1:
             return _core.profile_table(self._pair, y, float(ytol), int(maxjumps))
-        bounds = np.linspace(0, y.size, nw + 1).astype(int)
+        nw = min(workers or os.cpu_count() or 1, npiece)
+        bounds = np.linspace(0, y.size, npiece + 1).astype(int)
         chunks = [y[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
         seams = [np.array([y[b - 1], y[b]]) for b in bounds[1:-1]]
-        with ThreadPoolExecutor(nw) as ex:
-            parts = list(ex.map(lambda c: _core.profile_table(self._pair, c, float(ytol),
-                                                              int(maxjumps)), chunks + seams))
-        out = {"table": np.concatenate([p["table"] for p in parts[:nw]]),
-               "status": np.concatenate([p["status"] for p in parts[:nw]])}
+        run = lambda c: _core.profile_table(self._pair, c, float(ytol), int(maxjumps))
+        if nw == 1:
+            parts = [run(c) for c in chunks + seams]
+        else:
+            with ThreadPoolExecutor(nw) as ex:
+                parts = list(ex.map(run, chunks + seams))
+        out = {"table": np.concatenate([p["table"] for p in parts[:npiece]]),
+               "status": np.concatenate([p["status"] for p in parts[:npiece]])}
         jumps = [(p["jump_y"][:min(p["njumps"], maxjumps)], p["jump_side"][:min(p["njumps"], maxjumps)],
                   p["jump_from"][:min(p["njumps"], maxjumps)], p["jump_to"][:min(p["njumps"], maxjumps)])
                  for p in parts]

@@ -361,11 +361,10 @@ def _evaluate_task(task, setup):
                                     flange_back=setup.flange_back, gauge=setup.gauge,
                                     inclination=setup.inclination, wheel_right=wheels[1])
         # each wheelset is one task of the fleet's pool, which already keeps
-        # the cores busy: its long contact tables (the conicity's) are not
-        # split over threads of their own, one per core, as ProfileWheelset
-        # does on its own; their start-up holds the GIL, and each piece's
-        # contact search starts afresh, which moves delta_r near the jumps in
-        # the last digits, so the rows would depend on the core count
+        # the cores busy: the pieces of its long contact tables (the
+        # conicity's) run one after the other on the task's thread instead of
+        # on a pool of their own, whose start-up holds the GIL (the pieces,
+        # and so the results, are the same either way)
         ws._table = functools.partial(type(ws)._table, ws, workers=1)
         clock.start("contact table")
         ymax = max(AMPLITUDES)
