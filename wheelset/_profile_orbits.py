@@ -160,25 +160,38 @@ def equilibrium(pw):
         return eq
     sym = _mirror_symmetric(pw)
     grid = np.linspace(-EQ_SEARCH, EQ_SEARCH, 1601)
-    cg_jumps = np.unique(pw.contact_geometry(grid).jumps)
+    cg = pw.contact_geometry(grid)
+    cg_jumps = np.unique(cg.jumps)
     f = lambda y: _yaw_rate0(pw, y)[0]
     if sym:
         y_eq = 0.0
         smooth = not np.any(np.abs(cg_jumps) < 1e-9)
     else:
-        fg = _yaw_rate0(pw, grid)
         # a centre needs (d ydot / d psi) (d psidot / d y) < 0
         sa = _ydot_per_psi_sign(pw, 0.0)
-        ok = np.isfinite(fg[:-1]) & np.isfinite(fg[1:])
-        down = ok & (sa * fg[:-1] > 0) & (sa * fg[1:] <= 0)
-        if not down.any():
-            raise ValueError("no stable centre: the zero-yaw yaw rate (delta_r) does not "
-                             f"change sign towards the centre within +-{EQ_SEARCH * 1e3:g} mm "
-                             "(a profile pair that steers the wheelset to a flange)")
-        cand = np.flatnonzero(down)
-        i = int(cand[np.argmin(np.abs(0.5 * (grid[cand] + grid[cand + 1])))])
+
+        def centre_bracket(fg):
+            ok = np.isfinite(fg[:-1]) & np.isfinite(fg[1:])
+            down = np.flatnonzero(ok & (sa * fg[:-1] > 0) & (sa * fg[1:] <= 0))
+            return (int(down[np.argmin(np.abs(0.5 * (grid[down] + grid[down + 1])))])
+                    if down.size else None)
+
+        # The zero-yaw yaw rate has the sign of -delta_r (the wheel rolling on
+        # the larger radius runs ahead), so the zero-yaw table already computed
+        # points to the bracket; the 3D rates are evaluated at its two ends
+        # only, and on the whole grid where they do not confirm it.
+        i = centre_bracket(-cg.delta_r)
+        fi = _yaw_rate0(pw, grid[[i, i + 1]]) if i is not None else None
+        if i is None or not (sa * fi[0] > 0 and sa * fi[1] <= 0):
+            fg = _yaw_rate0(pw, grid)
+            i = centre_bracket(fg)
+            if i is None:
+                raise ValueError("no stable centre: the zero-yaw yaw rate (delta_r) does not "
+                                 f"change sign towards the centre within +-{EQ_SEARCH * 1e3:g} "
+                                 "mm (a profile pair that steers the wheelset to a flange)")
+            fi = fg[[i, i + 1]]
         a, b = float(grid[i]), float(grid[i + 1])
-        y_eq = bracketed_root(f, a, b, fg[i], fg[i + 1])
+        y_eq = bracketed_root(f, a, b, fi[0], fi[1])
         # at a jump, delta_r changes sign by jumping: the root is the jump
         near = cg_jumps[np.abs(cg_jumps - y_eq) < 1e-8]
         smooth = near.size == 0
