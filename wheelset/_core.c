@@ -874,7 +874,11 @@ static PyObject *py_profile_pair(PyObject *self, PyObject *args)
         double *w = (double *)(block + sizeof(ws_pgeom));
         for (k = 0; k < 4; k++) { work[k] = w; w += WS_SPLINE_WORK((size_t)n[k]); }
     }
+    /* the arrays are held by arr[] and the block is ours: a fleet builds
+       a pair per wheelset on every thread, so the splines go without the GIL */
+    Py_BEGIN_ALLOW_THREADS
     st = ws_pgeom_init((ws_pgeom *)block, x, f, n, work, scan);
+    Py_END_ALLOW_THREADS
     if (st != WS_OK) {
         PyErr_Format(PyExc_ValueError, "profile splines: status %d (need increasing, finite "
                      "points and scan > 0)", st);
