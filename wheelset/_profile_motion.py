@@ -207,6 +207,16 @@ def _flange_note(pw, a):
             f"y = {cg.y[i]:.4g} m at zero yaw), where the single-point kinematic model ends")
 
 
+def _end_reason(pw, status, a):
+    """Why a motion through lateral positions up to ``|a|`` ended: the core's
+    reason, and the flange where the zero-yaw geometry shows one on the way
+    (for the core's end of the single-contact model, that is the reason)."""
+    note = _flange_note(pw, a)
+    if note and int(status) == _core.WS_EDOMAIN:
+        return note[2:]
+    return _why(status) + note
+
+
 def wavelength(pw, y_max, *, rtol=1e-10, atol=1e-13, max_jumps=1000, full=False):
     """Exact wavelength through ``(y_max, psi = 0)``; see :meth:`ProfileWheelset.wavelength`."""
     from ._profile_orbits import centre_start
@@ -220,7 +230,7 @@ def wavelength(pw, y_max, *, rtol=1e-10, atol=1e-13, max_jumps=1000, full=False)
         i = int(np.flatnonzero(st < 0)[0])
         a = float(start.ravel()[i])
         raise ValueError(f"no kinematic orbit through y = {a:.6g} m (amplitude "
-                         f"{float(ym.ravel()[i]):.6g} m): {_why(st[i])}" + _flange_note(pw, a))
+                         f"{float(ym.ravel()[i]):.6g} m): {_end_reason(pw, st[i], a)}")
     lam = lam.reshape(ym.shape)
     if full:
         return (lam[()] if lam.ndim == 0 else lam, ymin.reshape(ym.shape),
@@ -319,7 +329,7 @@ def simulate(pw, y0, psi0, v, t, *, rtol=1e-10, atol=1e-13, max_jumps=100000):
     x, tab, lam, jumps, st = _core.ysimulate(pw._pair, y0, psi0, s, rtol, atol, max_jumps)
     if st < 0:
         raise ValueError(f"no kinematic motion from y0 = {y0:.6g} m, psi0 = {psi0:.6g} rad: "
-                         f"{_why(st)}" + _flange_note(pw, abs(y0)))
+                         f"{_end_reason(pw, st, abs(y0))}")
     con = _unpack(pw, tab, x[:, 0], x[:, 1], np.zeros(t.size, dtype=np.intc))
     j = jump_fields(pw, jumps)
     return ProfileTrajectory(

@@ -292,7 +292,7 @@ def exact_section(ctx):
         sweep, why = _amplitude_sweep(ws)
         results.append((label, sweep or rows))
         limit = (f" The exact orbits exist up to y_max = {sweep[-1]['a']:g} mm (0.25 mm "
-                 f"steps); beyond, {why[0].lower() + why[1:]}" if sweep and why else "")
+                 f"steps); beyond, {why.split(': ', 1)[-1]}" if sweep and why else "")
         text.append(f"**{label}** (nominal conicity h0 = {rows[0]['h0']:.4f}, Klingel's "
                     f"wavelength {rows[0]['lam_k']:.3f} m).{limit}")
         text.append(_md_table(
