@@ -964,6 +964,13 @@ static int ym_run(const ws_pgeom *pg, const ws_ycontact *c0, const ws_ymotion_op
             x[0] = out.y_final[0]; x[1] = out.y_final[1];
             break;
         }
+        /* a branch that cannot be followed further once a trial stage saw
+           it beyond 45 degrees (a steep flange, where the contact iteration
+           fails before a step over the flange event is accepted): the motion
+           has reached the flange, the end of the single-point model */
+        if (st < 0 && st != WS_EBUFFER && st != WS_EINTR
+            && (m.cur.contact_angle[0] > YM_FLANGE || m.cur.contact_angle[1] > YM_FLANGE))
+            return WS_EDOMAIN;
         if (st != WS_WTERMINAL) return st;
         s = out.t_final;
         x[0] = out.y_final[0]; x[1] = out.y_final[1];

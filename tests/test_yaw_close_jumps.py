@@ -65,3 +65,29 @@ def test_jumps_on_the_trajectory_match_the_global_contact(ws20):
     got = np.sort(np.asarray(tr.jump_t))
     assert len(got) == 4
     assert np.allclose(got, s_ref, atol=2 * (s[1] - s[0]))
+
+
+def test_start_off_the_turning_point(ws20):
+    # a start with yaw, whose orbit crosses the double jump: the distance
+    # between two yaw zeros of SciPy's motion (global contact at every
+    # evaluation) is half the wavelength the core finds.  (Not (3 mm, 1 mrad):
+    # that orbit turns within 1 um of a jump, where the two still differ.)
+    y0, psi0 = 3e-3, 1.5e-3
+    lam = ws20.simulate(y0, psi0, 1.0, [0.0, 1.0]).wavelength
+
+    def f(s, u):
+        r = ws20.rates(u[0], u[1], 1.0)
+        return [float(r[3]), float(r[0])]
+    ev = lambda s, u: u[1]
+    sol = scipy_integrate.solve_ivp(f, (0, 60), [y0, psi0], rtol=1e-10, atol=1e-14,
+                                    events=ev, max_step=0.02)
+    s0, s1 = sol.t_events[0][:2]
+    assert lam == pytest.approx(2 * (s1 - s0), rel=2e-6)
+
+
+def test_start_into_the_steep_flange_ends_at_the_flange(ws20):
+    # 3 mrad of yaw at the centre of a 1:20 pair is an orbit of some 18 mm:
+    # it runs onto the flange, where the single-point model ends (a status
+    # naming the flange, not a failed contact iteration)
+    with pytest.raises(ValueError, match="flange"):
+        ws20.simulate(0.0, 3e-3, 1.0, [0.0, 1.0])
