@@ -270,6 +270,7 @@ int ws_ode_check(const ws_ode_problem *p)
     for (i = 0; i < p->nevents; i++) {
         if (p->direction[i] < -1 || p->direction[i] > 1) return WS_EPARAM;
         if (p->terminal[i] < 0) return WS_EPARAM;
+        if (!(p->probe[i] >= 0.0 && p->probe[i] < HUGE_VAL)) return WS_EPARAM;
     }
     return WS_OK;
 }
@@ -809,8 +810,26 @@ int ws_ode_solve(const ws_ode_problem *p, double t0, const double *y0,
                 int down = (gold[i] > 0.0 && gnew[i] <= 0.0);
                 int d = p->direction[i];
                 double tr;
-                if (!((up && d >= 0) || (down && d <= 0))) continue;
-                if (gnew[i] == 0.0) tr = s.t;
+                if (!((up && d >= 0) || (down && d <= 0))) {
+                    /* a dip below zero inside the step, where asked for */
+                    double ta = s.t_old, ga = gold[i], tb, gb = 0.0;
+                    int q, hit = 0;
+                    if (!(d < 0 && p->probe[i] > 0.0 && gold[i] > 0.0 && gnew[i] > 0.0
+                          && gold[i] <= p->probe[i] && gnew[i] <= p->probe[i]))
+                        continue;
+                    rc = ws_ode_dense_prepare(&s, p);
+                    out->nfev = s.nfev;
+                    for (q = 1; rc == WS_OK && q <= WS_ODE_PROBES; q++) {
+                        tb = s.t_old + (s.t - s.t_old) * q / (WS_ODE_PROBES + 1);
+                        rc = ws__gdense(&s, p, i, tb, &gb);
+                        if (rc == WS_OK && gb <= 0.0) { hit = 1; break; }
+                        ta = tb; ga = gb;
+                    }
+                    if (rc) break;
+                    if (!hit) continue;
+                    rc = gb == 0.0 ? (tr = tb, WS_OK) : ws__brent(&s, p, i, ta, ga, tb, gb, &tr);
+                    if (rc) break;
+                } else if (gnew[i] == 0.0) tr = s.t;
                 else {
                     rc = ws_ode_dense_prepare(&s, p);
                     out->nfev = s.nfev;

@@ -50,7 +50,16 @@ typedef struct {
      * it stops the integration (or the step size underflows); 0: such a
      * status ends the integration at once. */
     int shrink_on_rhs_error;
+    /* > 0 for a falling event (direction -1): where the event function is
+     * positive and at most probe[i] at both ends of a step, it is also
+     * evaluated at WS_ODE_PROBES interior points of the step's dense output,
+     * so that a dip below zero between two step ends (a path tangent to the
+     * event's zero set) is not missed; 0: step ends only.  MUST be set (to 0
+     * normally): zero-initialise the struct. */
+    double probe[WS_ODE_EMAX];
 } ws_ode_problem;
+
+#define WS_ODE_PROBES 3
 
 /* Caller-owned stepper state.  Treat as opaque except for the fields marked
  * "public" which may be read. */

@@ -105,6 +105,7 @@ int ws_traj_problem(ws_traj *tr, ws_ode_problem *p, const double *rtol, const do
     /* trial stages may land beyond a singular B or a singular line; shrink
        the step so that the domain events, which lie inside, can fire */
     p->shrink_on_rhs_error = 1;
+    for (i = 0; i < WS_ODE_EMAX; i++) p->probe[i] = 0.0;
     p->max_steps = max_steps;
     p->nevents = tr->nuser + 3;
     p->events = events;

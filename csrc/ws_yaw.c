@@ -752,6 +752,9 @@ static int ym_rhs(double s, const double *x, double *f, void *ctx)
 /* how far below the contact's gap the other minimum may lie at a located
    jump: the root finder's tolerance on the gap, with room [m] */
 #define YM_JUMP_GAP 1e-9
+/* the other minimum's gap [m] at both ends of a step below which the step is
+   probed for a jump inside it (ws_ode_problem.probe) */
+#define YM_PROBE 1e-5
 
 /* events 0, 1: the other minimum of wheel 0, 1 reaches the contact's gap
    (the jump); event 2: a contact angle reaches 45 degrees (the flange,
@@ -783,6 +786,15 @@ static int ym_events(double s, const double *x, double *g, void *ctx)
                 break;
             }
         }
+        if (dg[0] < YM_PROBE || dg[1] < YM_PROBE) {
+            /* near a jump another minimum than the one followed may be the
+               lowest (an orbit turning just past a jump dips below the
+               contact inside a step: ws_ode_problem.probe); the value is the
+               global one, the followed minimum stays as it is */
+            double dl[2];
+            dl[0] = m->dl2[0]; dl[1] = m->dl2[1];
+            if ((st = scan_other(m->pg, &c, dg, Yb2, dl))) return st;
+        }
     }
     for (k = 0; k < 2; k++) g[k] = dg[k] < 1.0 ? dg[k] : 1.0;
     if (s == m->s_jump && g[m->k_jump] < YM_JUMP_GAP) g[m->k_jump] = YM_JUMP_GAP;
@@ -805,6 +817,10 @@ static void ym_problem(ws_ode_problem *p, ymctx *m, const ws_ymotion_opts *o, in
     p->events = ym_events;
     p->direction[0] = p->direction[1] = -1;
     p->terminal[0] = p->terminal[1] = 1;
+    /* an orbit that turns just past a jump crosses its locus almost
+       tangentially: the gap difference dips below zero between two step
+       ends; steps that end with it this small are probed inside */
+    p->probe[0] = p->probe[1] = YM_PROBE;
     p->direction[YM_EV_FLANGE] = -1;
     p->terminal[YM_EV_FLANGE] = 1;
     p->direction[YM_EV_PSI] = 0;

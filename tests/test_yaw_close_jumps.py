@@ -67,12 +67,16 @@ def test_jumps_on_the_trajectory_match_the_global_contact(ws20):
     assert np.allclose(got, s_ref, atol=2 * (s[1] - s[0]))
 
 
-def test_start_off_the_turning_point(ws20):
+@pytest.mark.parametrize("psi0", [1.5e-3, 1e-3])
+def test_start_off_the_turning_point(ws20, psi0):
     # a start with yaw, whose orbit crosses the double jump: the distance
     # between two yaw zeros of SciPy's motion (global contact at every
-    # evaluation) is half the wavelength the core finds.  (Not (3 mm, 1 mrad):
-    # that orbit turns within 1 um of a jump, where the two still differ.)
-    y0, psi0 = 3e-3, 1.5e-3
+    # evaluation) is half the wavelength the core finds.  psi0 = 1 mrad turns
+    # less than 1 um past the second jump (at about 6.0745 mm): the orbit
+    # meets the jump's locus almost tangentially, the gap dips below the
+    # contact's between two step ends, and the core finds it only by probing
+    # inside such steps (it missed it, and the wavelength by 0.4 %, before)
+    y0 = 3e-3
     lam = ws20.simulate(y0, psi0, 1.0, [0.0, 1.0]).wavelength
 
     def f(s, u):
