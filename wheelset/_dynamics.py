@@ -556,7 +556,7 @@ class Dynamics:
                                         _METHODS[method], workers)
         if workers is not None:
             raise ValueError("workers applies to a batch (arrays of starts) only")
-        specs, names = _parse_events(events) if events is not None else ([], [])
+        specs, names = _parse_events(events)
         try:
             r = _core.simulate(self._p, (psi0, theta0, phi0), t0, t1, v, x0, pseudo,
                                tuple(rtol), tuple(atol), max_step, int(max_steps), margin, t_eval,

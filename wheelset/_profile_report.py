@@ -192,39 +192,47 @@ def profile_section(ctx):
     return Section("Real profiles: contact geometry and EN 15302 equivalent conicity", text, figs)
 
 
+def _klingel(ws):
+    """Nominal conicity h0 (tangent of the centred contact angle) and Klingel's wavelength."""
+    h0 = float(np.mean(np.tan(ws.contact_geometry(np.zeros(1)).contact_angle[0])))
+    return h0, (2 * math.pi * math.sqrt(ws.e0 * ws.r0 / h0) if h0 > 0 else float("nan"))
+
+
+def _exact_row(ws, a, h0, lam_k):
+    """Exact 3D wavelength, EN 15302 and Klingel at amplitude ``a`` [mm], and
+    why the exact orbit does not exist ("" where it does)."""
+    why = ""
+    try:
+        lam = float(ws.wavelength(a * 1e-3))
+    except ValueError as exc:
+        lam, why = float("nan"), str(exc)
+    try:
+        t_en = float(ws.equivalent_conicity(a * 1e-3))
+    except ValueError:
+        t_en = float("nan")
+    lam_en = 2 * math.pi * math.sqrt(ws.e0 * ws.r0 / t_en) if t_en > 0 else float("nan")
+    t_ex = ws.e0 * ws.r0 * (2 * math.pi / lam) ** 2 if lam == lam else float("nan")
+    return dict(a=a, lam=lam, lam_en=lam_en, lam_k=lam_k, t_ex=t_ex, t_en=t_en, h0=h0), why
+
+
 def _exact_rows(ws, amplitudes_mm):
     """Exact 3D wavelength, EN 15302 and Klingel (nominal conicity) per amplitude."""
-    h0 = float(np.mean(np.tan(ws.contact_geometry(np.zeros(1)).contact_angle[0])))
-    lam_k = 2 * math.pi * math.sqrt(ws.e0 * ws.r0 / h0) if h0 > 0 else float("nan")
-    rows = []
-    for a in amplitudes_mm:
-        try:
-            lam = float(ws.wavelength(a * 1e-3))
-        except ValueError:
-            lam = float("nan")
-        try:
-            t_en = float(ws.equivalent_conicity(a * 1e-3))
-        except ValueError:
-            t_en = float("nan")
-        lam_en = 2 * math.pi * math.sqrt(ws.e0 * ws.r0 / t_en) if t_en > 0 else float("nan")
-        t_ex = ws.e0 * ws.r0 * (2 * math.pi / lam) ** 2 if lam == lam else float("nan")
-        rows.append(dict(a=a, lam=lam, lam_en=lam_en, lam_k=lam_k, t_ex=t_ex, t_en=t_en, h0=h0))
-    return rows
+    h0, lam_k = _klingel(ws)
+    return [_exact_row(ws, a, h0, lam_k)[0] for a in amplitudes_mm]
 
 
 def _amplitude_sweep(ws, step_mm=0.25, start_mm=1.0, stop_mm=10.0):
     """Exact and EN 15302 rows from ``start_mm`` in steps of ``step_mm`` up to
     the last amplitude whose exact orbit exists (it ends at flange contact,
     or where the single-point model ends); that limit, and why, as text."""
-    rows, why = [], ""
+    h0, lam_k = _klingel(ws)
+    rows = []
     for a in np.arange(start_mm, stop_mm + 1e-9, step_mm):
-        try:
-            ws.wavelength(a * 1e-3)
-        except ValueError as exc:
-            why = str(exc)
-            break
-        rows.extend(_exact_rows(ws, (float(a),)))
-    return rows, why
+        row, why = _exact_row(ws, float(a), h0, lam_k)
+        if why:
+            return rows, why
+        rows.append(row)
+    return rows, ""
 
 
 def _exact_figure(ctx, results, name):
